@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ankleopt import (
@@ -225,3 +225,31 @@ def test_ankle_angle_rate_is_the_derivative_of_the_ankle_angle():
     difference = (ankle_angle_from_stroke(g, stroke + h)
                   - ankle_angle_from_stroke(g, stroke - h)) / (2 * h)
     np.testing.assert_allclose(kin.ankle_angle_rate(g, stroke), difference, rtol=1e-6)
+
+
+@settings(max_examples=25, deadline=None)
+@given(geometry=geometries(), fractions=st.lists(st.floats(0.0, 1.0), min_size=1,
+                                                        max_size=40))
+def test_property_ankle_angle_inverse_newton_equals_a_bracketed_root_finder(geometry,
+                                                                          fractions):
+    """The inverse (table, then Newton with the analytic rate) against scipy's bracketed
+    root finder on the closed-form map over the whole stroke range: the same stroke to
+    round-off, on random valid geometries whose map is monotonic."""
+    from scipy.optimize.elementwise import find_root
+
+    from ankleopt.errors import AnkleAngleRangeError
+    from ankleopt.kinematics import ankle_angle_range
+
+    low, high = ankle_angle_range(geometry)
+    angle = low + (high - low) * np.asarray(fractions)
+    try:
+        stroke = stroke_from_ankle_angle(geometry, angle)
+    except AnkleAngleRangeError:  # not monotonic: no unique inverse (refused, by design)
+        return
+    reference = find_root(lambda s, t: ankle_angle_from_stroke(geometry, s) - t,
+                          (np.full_like(angle, geometry.stroke_min),
+                           np.full_like(angle, geometry.stroke_max)), args=(angle,),
+                          tolerances={"xatol": 1e-15, "xrtol": 4 * np.finfo(float).eps}).x
+    np.testing.assert_allclose(stroke, reference, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ankle_angle_from_stroke(geometry, stroke), angle, rtol=0,
+                               atol=1e-12)
