@@ -47,6 +47,14 @@ def periodic_derivative(values, period):
     return (np.roll(values, -1) - np.roll(values, 1)) / (2 * h)
 
 
+def periodic_derivative4(values, period):
+    """Periodic fourth-order central difference on a uniform grid (error O(h^4)): for the
+    fast, smooth motions a tracking profile with harmonics asks for."""
+    h = period / values.size
+    return (8 * (np.roll(values, -1) - np.roll(values, 1))
+            - (np.roll(values, -2) - np.roll(values, 2))) / (12 * h)
+
+
 def assert_consistent(profile, velocity_tolerance, acceleration_tolerance):
     """Finite differences of the values agree with the derivatives. Use a fine grid: the
     seed profile is C2, not C3, so the difference quotient of its velocity is off by
@@ -414,7 +422,7 @@ def test_property_random_trajectory_parameters_give_smooth_periodic_in_range_str
     for values, rate, tolerance, floor in (
             (profile_.stroke, profile_.stroke_velocity, 1e-4, 0.05),
             (profile_.stroke_velocity, profile_.stroke_acceleration, 2e-2, 5.0)):
-        numeric = periodic_derivative(values, profile_.period)
+        numeric = periodic_derivative4(values, profile_.period)
         np.testing.assert_allclose(rate, numeric, rtol=0,
                                    atol=tolerance * max(np.abs(numeric).max(), floor))
 
@@ -437,3 +445,56 @@ def test_design_file_stroke_section_in_mm_deg_and_percent(tmp_path):
     assert design_to_dict(design)["stroke"]["long_margin_m"] == spec.long_margin
     with pytest.raises(ValueError, match="long_margin"):
         design_from_dict({"schema_version": 1, "stroke": {"long_margin_mm": 60.0}})
+
+
+@settings(max_examples=15, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data(), profile=st.sampled_from(["seed", "track"]))
+def test_property_batched_strokes_equal_one_profile_at_a_time(gait, geometry, data, profile):
+    """parametric_strokes (one vectorised call for a generation) against parametric_profile
+    row by row: the same strokes and derivatives, for random parameters in their bounds."""
+    from ankleopt.simulation import StrokeSpec
+    from ankleopt.stroke import (
+        parametric_profile,
+        parametric_strokes,
+        spec_with,
+        trajectory_variables,
+    )
+
+    spec = StrokeSpec(profile=profile)
+    variables = trajectory_variables(spec)
+    names = [name for name, _, _, _ in variables]
+    rows = np.array([_random_values(data, variables) for _ in range(3)])
+    batch = parametric_strokes(spec, names, rows, gait, geometry)
+    for i, row in enumerate(rows):
+        one = parametric_profile(spec_with(spec, row, names), gait, geometry)
+        for got, want in ((batch.stroke[i], one.stroke),
+                          (batch.stroke_velocity[i], one.stroke_velocity),
+                          (batch.stroke_acceleration[i], one.stroke_acceleration)):
+            np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15)
+
+
+def test_tracking_harmonics_add_exactly_where_nothing_saturates(geometry):
+    """A hand case: on a target well inside the reach, harmonic k adds exactly
+    a cos(2 pi k u) + b sin(2 pi k u) to the ankle angle, with its exact rates."""
+    import dataclasses
+
+    from ankleopt.kinematics import ankle_angle_range
+
+    base = load_gait()
+    low, high = ankle_angle_range(geometry)
+    middle = 0.5 * (low + high)
+    flat = dataclasses.replace(base, ankle_angle=np.full(base.samples, middle),
+                               ankle_angle_velocity=np.zeros(base.samples),
+                               ankle_angle_acceleration=np.zeros(base.samples))
+    a, b = math.radians(1.0), math.radians(-0.5)
+    profile = tracking_stroke_profile(flat, geometry, harmonics=((0.0, 0.0), (a, b)))
+    u = 2 * math.pi * 2 * flat.gait_cycle
+    np.testing.assert_allclose(profile.ankle_angle, middle + a * np.cos(u) + b * np.sin(u),
+                               rtol=0, atol=1e-12)
+    rate = 2 * math.pi * 2 / flat.period * (b * np.cos(u) - a * np.sin(u))
+    from ankleopt.kinematics import ankle_angle_rate
+
+    np.testing.assert_allclose(profile.stroke_velocity * ankle_angle_rate(geometry,
+                                                                          profile.stroke),
+                               rate, rtol=0, atol=1e-10)

@@ -115,6 +115,8 @@ STROKE = Table("stroke", StrokeSpec, (
     Param("long_margin_m", ge=0, le=0.05),
     Param("short_margin_m", ge=0, le=0.05),
     Param("saturation_width_rad", ge=1e-4, le=0.5),
+    *(Param(f"ankle_{kind}{k}_rad", ge=-0.5, le=0.5)
+      for k in (1, 2, 3) for kind in ("cos", "sin")),
 ))
 
 #: ``[load]``: the load mode and where the ground wrench acts (fields of :class:`Design`).
@@ -147,12 +149,14 @@ SCREW = Table("screw", BallScrew, at="drive.screw", params=(
     Param("efficiency_driving", gt=0, le=1),
     Param("efficiency_backdriven", gt=0, le=1),
     Param("inertia_kg_m2", ge=0, le=1),
+    Param("diameter_m", gt=0, le=0.1),
 ))
 
 #: ``[reduction]``: motor turns per screw turn, a belt stage (:class:`Reduction`).
 REDUCTION = Table("reduction", Reduction, at="drive.reduction", params=(
     Param("ratio", ge=1, le=1000),
     Param("efficiency", gt=0, le=1),
+    Param("input_pulley_inertia_kg_m2", ge=0, le=1),
 ))
 
 #: ``[motor]``: default the maxon EC-4pole 30, 200 W, 36 V winding (:class:`Motor`).

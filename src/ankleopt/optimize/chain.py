@@ -19,7 +19,7 @@ from ankleopt.dynamics import ExternalLoads, chain_motion, ground_wrench, newton
 from ankleopt.gait import GaitCycle
 from ankleopt.kinematics import solve_kinematics
 from ankleopt.simulation import Design, LoadMode, resolve_subject
-from ankleopt.stroke import StrokeProfile
+from ankleopt.stroke import StrokeProfile, Trajectories
 
 Array = NDArray[np.float64]
 
@@ -46,7 +46,7 @@ class Baselines:
 
 
 def baseline_forces(design: Design, gait: GaitCycle,
-                    profiles: Sequence[StrokeProfile]) -> Baselines:
+                    profiles: Sequence[StrokeProfile] | Trajectories) -> Baselines:
     """The no-spring actuator force of ``design`` for each stroke profile, in one batched solve.
 
     Parameters
@@ -55,18 +55,26 @@ def baseline_forces(design: Design, gait: GaitCycle,
         Geometry, inertia, load mode and gravity (its springs and stroke are not used).
     gait : GaitCycle
         The cycle the profiles are on (each profile has its samples).
-    profiles : sequence of StrokeProfile
-        m trajectories on ``gait``'s grid.
+    profiles : sequence of StrokeProfile, or Trajectories
+        m trajectories on ``gait``'s grid (:class:`~ankleopt.stroke.Trajectories`: (m, n)
+        arrays, as :func:`ankleopt.stroke.parametric_strokes` builds them).
 
     Returns
     -------
     Baselines
     """
     gait, _, _, inertia, segments = resolve_subject(design, gait)
-    m, n = len(profiles), gait.samples
-    stroke = np.concatenate([p.stroke for p in profiles])
-    velocity = np.concatenate([p.stroke_velocity for p in profiles])
-    acceleration = np.concatenate([p.stroke_acceleration for p in profiles])
+    n = gait.samples
+    if isinstance(profiles, Trajectories):
+        m = profiles.stroke.shape[0]
+        stroke = profiles.stroke.reshape(-1)
+        velocity = profiles.stroke_velocity.reshape(-1)
+        acceleration = profiles.stroke_acceleration.reshape(-1)
+    else:
+        m = len(profiles)
+        stroke = np.concatenate([p.stroke for p in profiles])
+        velocity = np.concatenate([p.stroke_velocity for p in profiles])
+        acceleration = np.concatenate([p.stroke_acceleration for p in profiles])
 
     def tile(values: Array) -> Array:
         return np.tile(values, (m, *([1] * (values.ndim - 1))))

@@ -147,7 +147,8 @@ class StrokeSpec:
     ``peak_delay_fraction`` (after the data's peak stance dorsiflexion),
     ``minimum_delay_fraction`` (after toe-off), ``return_fraction`` [cycle fractions]; both:
     ``long_margin`` (from ``stroke_max``) and ``short_margin`` (from ``stroke_min``) [m];
-    track: ``ankle_offset``, ``saturation_width`` [rad]. See
+    track: ``ankle_offset``, ``saturation_width`` and the amplitudes of three harmonics of the
+    stride added to the data's ankle angle, ``ankle_cos1`` ... ``ankle_sin3`` [rad]. See
     :func:`ankleopt.stroke.trajectory_variables` and :func:`ankleopt.stroke.spec_with`.
     """
 
@@ -163,6 +164,12 @@ class StrokeSpec:
     long_margin: float = 0.0
     short_margin: float = 0.0
     saturation_width: float = math.radians(2.0)  # ankleopt.stroke.DEFAULT_SATURATION_WIDTH
+    ankle_cos1: float = 0.0
+    ankle_sin1: float = 0.0
+    ankle_cos2: float = 0.0
+    ankle_sin2: float = 0.0
+    ankle_cos3: float = 0.0
+    ankle_sin3: float = 0.0
 
     def __post_init__(self) -> None:
         from ankleopt.stroke import check_trajectory_parameters

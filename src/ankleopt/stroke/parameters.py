@@ -19,6 +19,7 @@ from ankleopt.stroke.profiles import (
     peak_dorsiflexion_fraction,
     seed_stroke_profile,
     tracking_stroke_profile,
+    tracking_strokes,
 )
 
 # --------------------------------------------------------------------------------------------
@@ -52,6 +53,18 @@ class TrajectorySpec(Protocol):
     def ankle_offset(self) -> float: ...
     @property
     def saturation_width(self) -> float: ...
+    @property
+    def ankle_cos1(self) -> float: ...
+    @property
+    def ankle_sin1(self) -> float: ...
+    @property
+    def ankle_cos2(self) -> float: ...
+    @property
+    def ankle_sin2(self) -> float: ...
+    @property
+    def ankle_cos3(self) -> float: ...
+    @property
+    def ankle_sin3(self) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -88,6 +101,12 @@ class TrajectoryParameter:
 
 
 _DEG = math.pi / 180.0
+#: Harmonics of the stride the tracking profile can add to the data's ankle angle.
+HARMONICS = 3
+#: Default optimiser bound of each harmonic amplitude [deg] (an assumption: about the default
+#: 5 deg ankle band, so that one harmonic alone can use the whole band).
+HARMONIC_BOUND_DEG = 6.0
+HARMONIC_BOUND = HARMONIC_BOUND_DEG * _DEG
 _SEED, _TRACK, _BOTH = ("seed",), ("track",), ("seed", "track")
 
 #: The parameters of the seed and tracking profiles, with their defaults and bounds. The
@@ -131,6 +150,12 @@ TRAJECTORY_PARAMETERS: tuple[TrajectoryParameter, ...] = (
                         (1e-4, 0.5), (0.5 * _DEG, 3.0 * _DEG),
                         "track: half-width of the smooth saturation at the reachable limits "
                         "[rad]; at most half the reachable range"),
+    *(TrajectoryParameter(f"ankle_{kind}{k}", _TRACK, "rad", 0.0, (-0.5, 0.5),
+                          (-HARMONIC_BOUND, HARMONIC_BOUND),
+                          f"track: {kind}ine amplitude of harmonic {k} of the stride added to "
+                          f"the data's ankle angle [rad]; bounds +-{HARMONIC_BOUND_DEG:g} deg, "
+                          f"about the default ankle band")
+      for k in range(1, HARMONICS + 1) for kind in ("cos", "sin")),
 )
 
 _BY_NAME = {p.name: p for p in TRAJECTORY_PARAMETERS}
@@ -138,7 +163,8 @@ _BY_NAME = {p.name: p for p in TRAJECTORY_PARAMETERS}
 _DEFAULT_VARIABLES = {
     "seed": ("heel_strike_level", "dwell_end_fraction", "peak_delay_fraction",
              "minimum_delay_fraction", "return_fraction", "long_margin", "short_margin"),
-    "track": ("ankle_offset", "long_margin", "short_margin"),
+    "track": ("ankle_offset", "long_margin", "short_margin",
+              *(f"ankle_{kind}{k}" for k in range(1, HARMONICS + 1) for kind in ("cos", "sin"))),
 }
 #: Tracking's margins stop at 6 mm by default (see :data:`TRAJECTORY_PARAMETERS`).
 _TRACK_MARGIN_BOUNDS = (0.0, 0.006)
@@ -170,6 +196,61 @@ def seed_timings(gait: GaitCycle, peak_delay_fraction: float = 0.0,
             gait.toe_off_fraction + minimum_delay_fraction)
 
 
+def harmonics_of(spec: TrajectorySpec) -> tuple[tuple[float, float], ...]:
+    """The tracking profile's harmonics ``((ankle_cos1, ankle_sin1), ...)`` of a spec [rad]."""
+    return tuple((float(getattr(spec, f"ankle_cos{k}")), float(getattr(spec, f"ankle_sin{k}")))
+                 for k in range(1, HARMONICS + 1))
+
+
+@dataclass(frozen=True)
+class Trajectories:
+    """m stroke trajectories on one gait grid, (m, n) arrays [m], [m/s], [m/s^2]."""
+
+    stroke: np.ndarray
+    stroke_velocity: np.ndarray
+    stroke_acceleration: np.ndarray
+
+
+def parametric_strokes(spec: TrajectorySpec, names: Sequence[str], values: np.ndarray,
+                       gait: GaitCycle, geometry: LinkageGeometry) -> Trajectories:
+    """The strokes of many parameter sets of one spec's profile at once (an optimiser's
+    generation): row i is ``parametric_profile(spec_with(spec, values[i], names), ...)``.
+
+    The tracking profile is built for all rows in one vectorised call
+    (:func:`~ankleopt.stroke.profiles.tracking_strokes`); the seed profile row by row.
+
+    Parameters
+    ----------
+    spec : TrajectorySpec
+        The base spec; parameters not in ``names`` keep its values.
+    names : sequence of str
+        Trajectory parameters, one per column of ``values``.
+    values : numpy.ndarray
+        (m, len(names)) [SI].
+    gait, geometry
+        The grid and the linkage.
+    """
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    if spec.profile == "track":
+        column = dict(zip(names, values.T, strict=True))
+
+        def get(name: str) -> np.ndarray:
+            return np.broadcast_to(column.get(name, getattr(spec, name)), (values.shape[0],))
+
+        harmonics = np.stack([np.stack([get(f"ankle_cos{k}"), get(f"ankle_sin{k}")], axis=-1)
+                              for k in range(1, HARMONICS + 1)], axis=1)  # (m, K, 2)
+        batch = tracking_strokes(gait, geometry, ankle_offset=get("ankle_offset"),
+                                 saturation_width=get("saturation_width"),
+                                 long_margin=get("long_margin"),
+                                 short_margin=get("short_margin"), harmonics=harmonics)
+        return Trajectories(batch.stroke, batch.stroke_velocity, batch.stroke_acceleration)
+    profiles = [parametric_profile(spec_with(spec, row, names), gait, geometry)
+                for row in values]
+    return Trajectories(np.stack([p.stroke for p in profiles]),
+                        np.stack([p.stroke_velocity for p in profiles]),
+                        np.stack([p.stroke_acceleration for p in profiles]))
+
+
 def parametric_profile(spec: TrajectorySpec, gait: GaitCycle,
                        geometry: LinkageGeometry) -> StrokeProfile:
     """The seed (``spec.profile == "seed"``) or tracking (``"track"``) profile of a spec.
@@ -191,7 +272,8 @@ def parametric_profile(spec: TrajectorySpec, gait: GaitCycle,
         return tracking_stroke_profile(gait, geometry, ankle_offset=spec.ankle_offset,
                                        saturation_width=spec.saturation_width,
                                        long_margin=spec.long_margin,
-                                       short_margin=spec.short_margin)
+                                       short_margin=spec.short_margin,
+                                       harmonics=harmonics_of(spec))
     raise DesignError(f"stroke profile {spec.profile!r} has no parameters (only 'seed' and "
                       f"'track' do)")
 
