@@ -388,3 +388,53 @@ def test_bad_input_arrays() -> None:
         drive_response(drive, [1.0, 1.0], [0.1, np.inf])
     with pytest.raises(ValueError, match="period"):
         drive_summary(drive, [1.0], [0.1], period=-1.0)
+
+
+def test_screw_efficiencies_follow_the_lead_angle_by_the_power_screw_law():
+    """BallScrew.with_lead: the friction angles implied by the design's efficiencies at its
+    lead, carried to other leads. Checked against the law written out by hand (eta_d =
+    tan l / tan(l + phi), eta_b = tan(l - phi) / tan l) with friction angles found
+    independently by root finding, and monotone in the lead."""
+    import math
+
+    from scipy.optimize import brentq
+
+    from ankleopt.drive import BallScrew
+    from ankleopt.errors import DesignError
+
+    screw = BallScrew()
+    assert screw.with_lead(screw.lead) is screw
+    lam0 = math.atan(screw.lead / (math.pi * screw.diameter))
+    phi_d = brentq(lambda p: math.tan(lam0) / math.tan(lam0 + p) - 0.90, 0.0, 0.5, xtol=1e-16, rtol=1e-15)
+    phi_b = brentq(lambda p: math.tan(lam0 - p) / math.tan(lam0) - 0.80, 0.0, lam0, xtol=1e-16, rtol=1e-15)
+    previous = (0.0, 0.0)
+    for lead in (0.0008, 0.001, 0.0025, 0.005, 0.01):
+        other = screw.with_lead(lead)
+        lam = math.atan(lead / (math.pi * 0.008))
+        assert other.efficiency_driving == pytest.approx(
+            math.tan(lam) / math.tan(lam + phi_d), rel=1e-12)
+        assert other.efficiency_backdriven == pytest.approx(
+            math.tan(lam - phi_b) / math.tan(lam), rel=1e-12)
+        assert other.efficiency_driving > previous[0]
+        assert other.efficiency_backdriven > previous[1]
+        previous = (other.efficiency_driving, other.efficiency_backdriven)
+    with pytest.raises(DesignError, match="would not back-drive"):
+        screw.with_lead(0.0003)
+
+
+def test_pulley_inertia_reflects_with_the_ratio():
+    """Reduction.input_pulley_inertia: the output pulley (ratio x the diameter) has ratio^4
+    times the input's inertia and reflects by 1 / ratio^2, by hand."""
+    from dataclasses import replace
+
+    from ankleopt.drive import Drive, Reduction
+
+    base = Drive()
+    j_in = 5.5e-8
+    for ratio in (1.0, 2.0, 4.5):
+        drive = replace(base, reduction=Reduction(ratio=ratio, input_pulley_inertia=j_in))
+        expected = (base.motor.rotor_inertia + j_in + j_in * ratio ** 4 / ratio ** 2
+                    + base.screw.inertia / ratio ** 2)
+        assert drive.reflected_inertia == pytest.approx(expected, rel=1e-14)
+    assert Drive().reflected_inertia == (base.motor.rotor_inertia
+                                        + base.screw.inertia / base.reduction.ratio ** 2)

@@ -9,7 +9,7 @@ classes).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -98,12 +98,21 @@ class BallScrew:
         Rotational inertia of the screw shaft about its axis [kg m^2], >= 0. Default
         1.0e-7 kg m^2: an **assumption** (a steel shaft of 8 mm diameter and about 60 mm length,
         ``rho pi d^4 L / 32`` = 1.5e-7, rounded down because the thread removes material).
+    diameter : float
+        Nominal diameter [m], > 0; it sets the lead angle ``atan(lead / (pi d))`` with which
+        the efficiencies change when the lead does (:meth:`with_lead`). Default 8 mm (the
+        assumed 8 x 2 mm screw).
+
+    See Also
+    --------
+    BallScrew.with_lead : the same screw at another lead.
     """
 
     lead: float = 0.002
     efficiency_driving: float = 0.90
     efficiency_backdriven: float = 0.80
     inertia: float = 1.0e-7
+    diameter: float = 0.008
 
     def __post_init__(self) -> None:
         owner = type(self).__name__
@@ -113,6 +122,50 @@ class BallScrew:
         _set(self, "efficiency_backdriven",
              _efficiency(owner, "efficiency_backdriven", self.efficiency_backdriven))
         _set(self, "inertia", _non_negative(owner, "inertia", self.inertia, "kg m^2"))
+        _set(self, "diameter", _positive(owner, "diameter", self.diameter, "m"))
+
+    @property
+    def lead_angle(self) -> float:
+        """``atan(lead / (pi d))`` [rad]."""
+        return math.atan(self.lead / (math.pi * self.diameter))
+
+    @property
+    def friction_angles(self) -> tuple[float, float]:
+        """The friction angles ``(phi_d, phi_b)`` [rad] the two efficiencies imply at this lead
+        angle ``l`` by the power-screw law: ``eta_d = tan l / tan(l + phi_d)``,
+        ``eta_b = tan(l - phi_b) / tan l`` (ball screws: rolling friction, ``phi`` well under
+        1 deg)."""
+        lam = self.lead_angle
+        return (math.atan(math.tan(lam) / self.efficiency_driving) - lam,
+                lam - math.atan(self.efficiency_backdriven * math.tan(lam)))
+
+    def with_lead(self, lead: float) -> BallScrew:
+        """The same screw (diameter, friction angles, inertia) at another lead [m].
+
+        The efficiencies follow the lead angle by the power-screw law with this screw's
+        friction angles (:attr:`friction_angles`), so ``with_lead(self.lead)`` is this screw
+        and a smaller lead is less efficient, most of all back-driven. An optimiser that varies
+        the lead uses this: constant efficiencies would make a fine lead look free.
+
+        Raises
+        ------
+        DesignError
+            A lead so fine that the screw is not back-drivable (lead angle <= ``phi_b``).
+        """
+        lead = _positive(type(self).__name__, "lead", lead, "m")
+        if lead == self.lead:
+            return self  # exactly, not to round-off
+        phi_d, phi_b = self.friction_angles
+        lam = math.atan(lead / (math.pi * self.diameter))
+        if lam <= phi_b:
+            raise DesignError(
+                f"BallScrew.lead = {lead * 1e3:.4g} mm: the lead angle {math.degrees(lam):.3f} "
+                f"deg is not above the back-driven friction angle {math.degrees(phi_b):.3f} deg "
+                f"of this screw, so it would not back-drive; use a lead above "
+                f"{math.pi * self.diameter * math.tan(phi_b) * 1e3:.3g} mm")
+        return replace(self, lead=lead,
+                       efficiency_driving=min(math.tan(lam) / math.tan(lam + phi_d), 1.0),
+                       efficiency_backdriven=min(math.tan(lam - phi_b) / math.tan(lam), 1.0))
 
     @property
     def lead_per_radian(self) -> float:
@@ -133,6 +186,12 @@ class Reduction:
     efficiency : float
         Power efficiency of the stage, the same in both directions, in (0, 1]. Default 0.95:
         an **assumption** (typical of a timing belt, 0.95-0.98).
+    input_pulley_inertia : float
+        Inertia of the pulley on the motor shaft [kg m^2], >= 0. The output pulley, of the same
+        width and material and ``ratio`` times the diameter, has ``ratio^4`` times it, so the
+        stage adds ``J_in (1 + ratio^2)`` at the motor (:attr:`Drive.reflected_inertia`): the
+        ratio's cost in inertia. Default 0 (not modelled; e.g. an aluminium pulley of 12 mm
+        diameter and 10 mm width has 5.5e-8 kg m^2).
 
     See Also
     --------
@@ -141,11 +200,20 @@ class Reduction:
 
     ratio: float = 2.0
     efficiency: float = 0.95
+    input_pulley_inertia: float = 0.0
 
     def __post_init__(self) -> None:
         owner = type(self).__name__
         _set(self, "ratio", _in_range(owner, "ratio", self.ratio, 1.0, math.inf, False, True))
         _set(self, "efficiency", _efficiency(owner, "efficiency", self.efficiency))
+        _set(self, "input_pulley_inertia",
+             _non_negative(owner, "input_pulley_inertia", self.input_pulley_inertia, "kg m^2"))
+
+    @property
+    def inertia_at_input(self) -> float:
+        """Both pulleys' inertia at the motor shaft, ``J_in + J_in ratio^4 / ratio^2``
+        [kg m^2]."""
+        return self.input_pulley_inertia * (1.0 + self.ratio * self.ratio)
 
     @classmethod
     def direct_drive(cls) -> Reduction:
@@ -414,10 +482,11 @@ class Drive:
 
     @property
     def reflected_inertia(self) -> float:
-        """Rotor inertia plus screw inertia reflected to the motor, ``J_r + J_s / N^2``
-        [kg m^2]."""
+        """Rotor inertia plus the pulleys' and the screw's reflected to the motor,
+        ``J_r + J_in (1 + N^2) + J_s / N^2`` [kg m^2] (``J_in`` 0 by default)."""
         ratio = self.reduction.ratio
-        return self.motor.rotor_inertia + self.screw.inertia / (ratio * ratio)
+        return (self.motor.rotor_inertia + self.reduction.inertia_at_input
+                + self.screw.inertia / (ratio * ratio))
 
     @property
     def inertia_torque_per_acceleration(self) -> float:
