@@ -424,6 +424,11 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
               show_default=True,
               help="With --vary trajectory: deliver at least this share of the data's net "
                    "ankle work per stride.")
+@click.option("--trajectory-profile", type=click.Choice(["track", "seed", "design"]),
+              default="track", show_default=True,
+              help="With --vary trajectory: the stroke profile whose parameters vary: track "
+                   "(the data's ankle angle, offset and reshaped by three harmonics), seed (one "
+                   "opening and closing of the screw) or the design's own.")
 @click.option("--motors", "motors_source", metavar="catalogue|design|FILE",
               help="With --vary: the motors to co-design for, each on its own: the bundled "
                    "catalogue (default when the drive varies), the design's own motor "
@@ -435,8 +440,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
              mode: str, two_springs: bool, robust: str | None, aggregate: str,
              stiffness_max: float, free_length_mm: str, half_width_mm: float, rms_limit: bool,
              seed: int, generations: int, population: int, vary_list: str | None,
-             ankle_band_deg: float, work_fraction: float, motors_source: str | None,
-             resume: bool, quiet: bool, out_dir: Path) -> None:
+             ankle_band_deg: float, work_fraction: float, trajectory_profile: str,
+             motors_source: str | None, resume: bool, quiet: bool, out_dir: Path) -> None:
     """Optimise spring stiffness, free length and attachment points against the motor.
 
     Writes best_design.toml (for simulate/study --design), pareto.csv and pareto.png/svg,
@@ -470,7 +475,7 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     if vary_list is not None:
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,
-                  (ankle_band_deg, work_fraction), resume, quiet, out_dir)
+                  (ankle_band_deg, work_fraction), trajectory_profile, resume, quiet, out_dir)
         return
     if motors_source is not None:
         _fail(click.BadParameter("--motors goes with --vary (the co-design)"))
@@ -510,7 +515,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
 def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: list[str],
               mode: str, stiffness_max: float, free_length: tuple[float, float],
               half_width: float, seed: int, generations: int, motors_source: str | None,
-              task: tuple[float, float], resume: bool, quiet: bool, out_dir: Path) -> None:
+              task: tuple[float, float], trajectory_profile: str, resume: bool, quiet: bool,
+              out_dir: Path) -> None:
     """``optimize --vary``: the co-design of spring, trajectory and drive, per motor."""
     from tqdm import tqdm
 
@@ -530,7 +536,8 @@ def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: 
                                       mode=SpringMode(mode), stiffness_bounds=(0.0, stiffness_max),
                                       free_length_bounds=free_length)
         settings = CoDesignSettings(vary=tuple(vary), slot=slot, task=TaskLimits(
-            ankle_band=math.radians(task[0]), work_fraction=task[1]))
+            ankle_band=math.radians(task[0]), work_fraction=task[1]),
+            trajectory_profile=None if trajectory_profile == "design" else trajectory_profile)
         source = motors_source or ("catalogue" if "drive" in settings.vary else "design")
         motors = (None if source == "design" else
                   catalogue_motors(None if source == "catalogue" else source))

@@ -8,8 +8,10 @@ Variables, in this order, for the parts named in ``vary``:
     task constraints of :mod:`ankleopt.task` (the ankle within a band of the target motion, the
     net ankle work, the transmission angle and the distance from the singular end);
 ``drive``
-    the screw lead [m] (continuous, or snapped to a list of standard leads) and the reduction
-    ratio [-];
+    the screw lead [m] (continuous, or snapped to a list of standard leads; the efficiencies in
+    both power directions follow the lead angle, :meth:`~ankleopt.drive.BallScrew.with_lead`)
+    and the reduction ratio [-] (the reflected inertia follows it,
+    :attr:`~ankleopt.drive.Drive.reflected_inertia`);
 ``spring``
     one spring's stiffness, free length and attachment points, as :class:`SpringSlot`.
 
@@ -42,7 +44,7 @@ from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.optimize.problem import Evaluation, Limits, SpringSlot
 from ankleopt.simulation import Design, StrokeSpec
 from ankleopt.springs import SQUARED_LENGTH_FLOOR, Spring, SpringBasis, spring_state
-from ankleopt.stroke import StrokeProfile, spec_with, trajectory_variables
+from ankleopt.stroke import Trajectories, parametric_strokes, spec_with, trajectory_variables
 from ankleopt.task import (
     TaskConstraint,
     TaskLimits,
@@ -105,8 +107,15 @@ class CoDesignSettings:
         is always simulated on the full grid, and those are the numbers reported.
     search_margin : float
         On a coarse grid the motor's limits and the task constraints are tightened by this
-        fraction in the search (default 0.02), so that the design found also meets them on the
-        full grid; the full simulation decides and reports.
+        fraction in the search (default 0.02; the net ankle work by this fraction of
+        ``max(|required work|, 1 J)``), so that the design found also meets them on the full
+        grid; the full simulation decides and reports.
+    trajectory_profile : {"track", "seed"} or None
+        The stroke profile whose parameters vary when the trajectory does (default
+        ``"track"``: the data's ankle angle, offset and reshaped by three harmonics of the
+        stride, followed as far as the stroke allows); ``None`` keeps the design's own. The
+        seed's profile (one opening and closing of the screw) cannot keep the bundled trial's
+        ankle within the default 5 deg band in any of our searches (README, "Co-design").
     """
 
     vary: tuple[str, ...] = PARTS
@@ -120,6 +129,7 @@ class CoDesignSettings:
     limits: Limits = field(default_factory=lambda: Limits(motor_continuous_current=True))
     samples: int | None = None
     search_margin: float = 0.02
+    trajectory_profile: str | None = "track"
 
     def __post_init__(self) -> None:
         vary = tuple(dict.fromkeys(self.vary))
@@ -138,6 +148,9 @@ class CoDesignSettings:
             raise OptimizationError(f"samples = {self.samples} must be >= 32")
         if not 0.0 <= self.search_margin < 0.5:
             raise OptimizationError(f"search_margin = {self.search_margin} must be in [0, 0.5)")
+        if self.trajectory_profile not in (None, "track", "seed"):
+            raise OptimizationError(f"trajectory profile {self.trajectory_profile!r} is not one "
+                                    f"of 'track', 'seed' (or None: the design's own)")
 
     @property
     def search_samples(self) -> int | None:
@@ -165,7 +178,11 @@ class CoDesignProblem:
     def __init__(self, design: Design, settings: CoDesignSettings, *,
                  motor: Motor | None = None, gait: GaitCycle | None = None) -> None:
         drive = design.drive if motor is None else replace(design.drive, motor=motor)
-        self.design = replace(design, springs=(), drive=drive)
+        stroke = design.stroke
+        if "trajectory" in settings.vary and settings.trajectory_profile not in (
+                None, stroke.profile):
+            stroke = replace(stroke, profile=settings.trajectory_profile)
+        self.design = replace(design, springs=(), drive=drive, stroke=stroke)
         self.settings = settings
         full = gait if gait is not None else self.design.gait.load()
         samples = settings.search_samples
@@ -176,8 +193,8 @@ class CoDesignProblem:
         bounds: list[tuple[float, float]] = []
         self.trajectory: list[str] = []
         if "trajectory" in settings.vary:
-            chosen = settings.trajectory or (DEFAULT_TRAJECTORY if design.stroke.profile ==
-                                             "seed" else None)
+            chosen = settings.trajectory or (DEFAULT_TRAJECTORY if stroke.profile == "seed"
+                                             else None)
             table = trajectory_variables(self.design.stroke, chosen, settings.trajectory_bounds)
             self.trajectory = [name for name, _, _, _ in table]
             names += [f"trajectory_{name}" for name in self.trajectory]
@@ -233,7 +250,7 @@ class CoDesignProblem:
         if "drive" not in self.settings.vary:
             return base
         lead, ratio = self._part(x, "drive_")
-        return replace(base, screw=replace(base.screw, lead=float(self._lead(lead))),
+        return replace(base, screw=base.screw.with_lead(float(self._lead(lead))),
                        reduction=replace(base.reduction, ratio=float(ratio)))
 
     def stroke_for(self, x: Array) -> StrokeSpec:
@@ -264,6 +281,29 @@ class CoDesignProblem:
                  f"spring1_{pair}_release": 1.0}
         return np.array([min(max(known.get(name, (low + high) / 2), low), high)
                          for name, (low, high) in zip(self.names, self.bounds, strict=True)])
+
+    def without_spring(self, known: dict[str, float]) -> Array:
+        """A design vector with the values ``known`` (name -> value; e.g. the optimum of the
+        same search without a spring) and a spring that does nothing: zero stiffness, the
+        reference vector's attachments, a free length midway between the shortest and longest
+        the spring reaches on that trajectory (so that no spring limit is met by a spring
+        that exerts no force). A search seeded with it never ends worse than ``known``."""
+        x = np.array([known.get(name, value) for name, value in
+                      zip(self.names, self.reference_vector(), strict=True)])
+        name = f"spring1_{self.slot.pair}_free_length"
+        if "spring" not in self.settings.vary or name not in self.names:
+            return x
+        trajectory = (self._fixed or baseline_forces(self.design, self.gait,
+                                                     self._profiles(x[None])))
+        spring = self.slot.spring(self._part(x, "spring1_"))
+        a, b = spring.attachments(self.design.geometry)
+        basis = SpringBasis.build(self.design.geometry, self.slot.pair,
+                                  trajectory.stroke.reshape(-1))
+        weights = SpringBasis.weights(np.array([a]), np.array([b]))[0]
+        length = np.sqrt(np.maximum(weights @ basis.values, SQUARED_LENGTH_FLOOR))
+        low, high = self.bounds[self.names.index(name)]
+        x[self.names.index(name)] = min(max(0.5 * (length.min() + length.max()), low), high)
+        return x
 
     def fingerprint(self) -> str:
         from ankleopt.design_file import design_to_dict
@@ -299,18 +339,21 @@ class CoDesignProblem:
         on a coarse grid, as the motor limits are, so that the full grid meets them), the
         target ankle motion and the data's net ankle work."""
         task, gait = self.settings.task, self.gait
+        self._data_work = float(data_ankle_work(gait.ankle_moment, gait.ankle_angle_velocity,
+                                                gait.period))
         if self.coarse:
             margin = self.settings.search_margin
+            required = task.work_fraction * self._data_work
+            required += margin * max(abs(required), 1.0)  # [J]
             task = replace(task, ankle_band=task.ankle_band * (1.0 - margin),
-                           work_fraction=task.work_fraction * (1.0 + margin),
+                           work_fraction=(required / self._data_work if self._data_work > 0.0
+                                          else task.work_fraction),
                            min_transmission_angle=min(task.min_transmission_angle
                                                       * (1.0 + margin), np.pi / 2),
                            min_singularity_distance=task.min_singularity_distance
                            * (1.0 + margin))
         self._task_limits = task
         self._target, _, _ = ankle_target(gait.ankle_angle, self.design.geometry)
-        self._data_work = float(data_ankle_work(gait.ankle_moment, gait.ankle_angle_velocity,
-                                                gait.period))
         self.design_limits.update(ankle_band=task.ankle_band,
                                   ankle_work=task.work_fraction * self._data_work,
                                   transmission_angle=task.min_transmission_angle,
@@ -333,8 +376,12 @@ class CoDesignProblem:
                                       task.min_singularity_distance, "m")
         return {c.name: c for c in (band, work, angle, distance)}
 
-    def _profiles(self, x: Array) -> list[StrokeProfile]:
-        return [self.stroke_for(row).build(self.gait, self.design.geometry) for row in x]
+    def _profiles(self, x: Array) -> Trajectories:
+        """The trajectories of designs ``x`` (m, d), built in one batch."""
+        return parametric_strokes(self.design.stroke, self.trajectory,
+                                  x[:, [self.names.index(f"trajectory_{n}")
+                                        for n in self.trajectory]],
+                                  self.gait, self.design.geometry)
 
     def evaluate(self, x: Array) -> Evaluation:
         """Objectives and constraints of designs ``x`` (m, d) (or one (d,))."""

@@ -9,8 +9,10 @@ The best design is the feasible one with the lowest objective; all motors are ta
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+
+import numpy as np
 
 from ankleopt.drive import Motor
 from ankleopt.errors import OptimizationError
@@ -38,6 +40,10 @@ class MotorRun:
         The optimum simulated in full; its numbers are the ones reported.
     violations : tuple of str
         Ratings and limits the full simulation exceeds (empty: within every rating).
+    warm_start : OptimizationResult or None
+        When a spring is co-designed with other parts: the same search without the spring
+        (its optimum, with a spring of zero stiffness, seeds the spring's search, so the design
+        with a spring is never worse on the search grid than the best found without).
     """
 
     motor: Motor
@@ -45,6 +51,7 @@ class MotorRun:
     result: OptimizationResult
     simulation: SimulationResult
     violations: tuple[str, ...]
+    warm_start: OptimizationResult | None = None
 
     @property
     def feasible(self) -> bool:
@@ -159,13 +166,24 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
             if progress is not None:
                 progress(_phase, generation, generations)
 
+        warm, x0 = None, None
+        if "spring" in settings.vary and len(settings.vary) > 1:
+            plain = CoDesignProblem(design, replace(settings, vary=tuple(
+                v for v in settings.vary if v != "spring")), motor=motor, gait=gait)
+            start = None if path is None else path.with_name(path.stem + "_no_spring.npz")
+            warm = optimize_single(plain, objective, seed=seed, generations=generations,
+                                   population=population, checkpoint=start,
+                                   resume=resume and start is not None and start.exists(),
+                                   progress=lambda g, b, _p=phase: tick(g, b, _p + " (no spring)"))
+            x0 = problem.without_spring(dict(zip(plain.names, np.asarray(warm.x, dtype=float),
+                                                 strict=True)))
         result = optimize_single(problem, objective, seed=seed, generations=generations,
                                  population=population, checkpoint=path,
                                  resume=resume and path is not None and path.exists(),
-                                 progress=tick)
+                                 progress=tick, x0=x0)
         full = simulate(result.best_design, gait)
         runs.append(MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                             violations=full_violations(full, problem)))
+                             violations=full_violations(full, problem), warm_start=warm))
     return CoDesign(design=design, settings=settings, objective=objective, runs=tuple(runs),
                     reference=simulate(design, gait))
 
