@@ -296,7 +296,9 @@ def simulate(design_file: Path | None, load_mode: str | None, springs: tuple[str
              stiffness: float | None, free_length: float | None, out_dir: Path) -> None:
     """Simulate one gait cycle: kinematics, 21-equation inverse dynamics, motor.
 
-    Writes timeseries.csv, resolved_design.json, summary.json and actuator.png/svg.
+    Writes timeseries.csv, resolved_design.json, summary.json, actuator.png/svg,
+    mechanism.png/svg (the mechanism to scale at four instants), transmission.png/svg and
+    mechanism.gif (the mechanism over the gait cycle).
     """
     from ankleopt.report.simulate import simulation_text, write_simulation
     from ankleopt.simulation import simulate as run_simulation

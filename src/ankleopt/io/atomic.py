@@ -41,6 +41,28 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "w",
         raise
 
 
+@contextmanager
+def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """A temporary file name beside ``path`` for a writer that wants a file name (e.g. an
+    animation writer); on success it is renamed over ``path``.
+
+    The temporary name keeps the suffix of ``path`` (writers choose the format by it). If the
+    body raises, the temporary file is removed and ``path`` is left untouched.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}",
+                               dir=path.parent)
+    os.close(fd)
+    os.chmod(tmp, default_file_mode())
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` to ``path`` atomically."""
     with atomic_open(path) as handle:

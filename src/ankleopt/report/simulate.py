@@ -10,14 +10,22 @@ from pathlib import Path
 from ankleopt.design_file import design_to_dict
 from ankleopt.io.atomic import write_columns_csv, write_json
 from ankleopt.report.plots.common import save_figure
+from ankleopt.report.plots.mechanism import (
+    animate_mechanism,
+    plot_mechanism_instants,
+    plot_transmission,
+)
 from ankleopt.report.plots.simulation import plot_actuator
 from ankleopt.simulation import SimulationResult
 
 
 def write_simulation(result: SimulationResult, out_dir: str | Path, *,
                      command: str = "") -> list[Path]:
-    """Write ``timeseries.csv``, ``resolved_design.json``, ``summary.json`` and
-    ``actuator.png/.svg`` into ``out_dir``; return the paths."""
+    """Write ``timeseries.csv``, ``resolved_design.json``, ``summary.json``,
+    ``actuator.png/.svg``, ``mechanism.png/.svg`` (the mechanism to scale at heel strike,
+    mid-stance, the peak ankle moment and toe-off), ``transmission.png/.svg`` (transmission
+    angle and d(ankle angle)/d(stroke) over the cycle) and ``mechanism.gif`` (the mechanism
+    over the gait cycle) into ``out_dir``; return the paths."""
     r = result
     out_dir = Path(out_dir)
     paths = [write_columns_csv(out_dir / "timeseries.csv", r.timeseries())]
@@ -45,6 +53,9 @@ def write_simulation(result: SimulationResult, out_dir: str | Path, *,
     summary["command"] = command
     paths.append(write_json(out_dir / "summary.json", summary))
     paths += save_figure(plot_actuator(r), out_dir, "actuator")
+    paths += save_figure(plot_mechanism_instants(r), out_dir, "mechanism")
+    paths += save_figure(plot_transmission(r), out_dir, "transmission")
+    paths.append(animate_mechanism([r], ["this design"], out_dir / "mechanism.gif"))
     return paths
 
 
