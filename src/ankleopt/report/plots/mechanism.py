@@ -69,12 +69,13 @@ FORCE_SCALE_N_PER_MM = 10.0
 
 _MM = 1e3
 _COLOURS = {"link1": "0.25", "link2": "tab:blue", "link3": "tab:red", "link4": "tab:green",
-            "screw": "tab:orange", "spring": "tab:purple", "foot": "0.45", "shank": "0.6",
+            "screw": "tab:orange", "foot": "0.45", "shank": "0.6",
             "ground_force": "tab:brown", "pins": "k"}
 _NAMES = {"link1": "link 1 O-A (shank)", "link2": "link 2 O-B", "link3": "link 3 B-P (foot)",
           "link4": "link 4 A-P", "screw": "ball screw O-P", "shank": "shank (to H_MS and up)",
           "foot": "foot outline (schematic)"}
 _STYLES = ("solid", "ghost")
+_SPRING_COLOURS = ("tab:purple", "tab:pink", "tab:olive", "tab:cyan")
 
 
 # --------------------------------------------------------------------------------------------
@@ -184,8 +185,10 @@ def _draw(ax: Axes, poses: MechanismPoses, i: int, *, style: str, label: str | N
     for name, (x, y) in data.items():
         if name == "pins":
             continue
-        colour = _COLOURS["spring" if name.startswith("spring") else
-                          "screw" if name.startswith("screw") else name]
+        if name.startswith("spring"):  # one colour per spring
+            colour = _SPRING_COLOURS[(int(name.split("_")[1]) - 1) % len(_SPRING_COLOURS)]
+        else:
+            colour = _COLOURS["screw" if name.startswith("screw") else name]
         width = widths.get(name, 1.4) * (0.5 if ghost else 1.0)
         text = None if ghost else _NAMES.get(name)
         if name.startswith("spring") and not ghost:
