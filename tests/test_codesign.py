@@ -134,3 +134,45 @@ def test_trajectory_candidates_meet_the_task_constraints_by_hand(gait):
     for name in ("ankle_band", "ankle_work", "transmission_angle", "singularity_distance"):
         assert evaluation.constraints[name][0] == pytest.approx(float(full[name].violation),
                                                                  rel=1e-9, abs=1e-12)
+
+
+def test_the_spring_search_starts_from_the_fair_baseline(gait):
+    """With the spring and other parts varied, the same search without the spring runs first:
+    it is exactly the search of --vary without spring (the fair baseline), and its optimum
+    (a spring of zero stiffness) seeds the spring's search, which then never ends worse."""
+    from ankleopt.optimize.codesign_runner import codesign
+
+    settings = CoDesignSettings(vary=("spring", "trajectory", "drive"), samples=64)
+    kwargs = {"generations": 4, "population": 5, "seed": 3}
+    staged = codesign(Design(), settings, **kwargs).runs[0]
+    plain = codesign(Design(), CoDesignSettings(vary=("trajectory", "drive"), samples=64),
+                     **kwargs).runs[0]
+    assert staged.warm_start is not None and staged.no_spring is not None
+    np.testing.assert_array_equal(staged.warm_start.x, plain.result.x)
+    assert staged.no_spring.summary()["electrical_energy_per_stride_J"] == \
+        plain.simulation.summary()["electrical_energy_per_stride_J"]
+    # the penalised best value of the spring search never exceeds the baseline's
+    assert staged.result.history[-1] <= staged.warm_start.history[-1]
+    assert staged.result.history[0] <= staged.warm_start.history[-1]
+
+
+def test_codesigned_trajectory_resimulates_through_the_design_file(tmp_path):
+    """The whole co-design, trajectory (tracking with harmonics) included: best_design.toml
+    re-simulates through `ankleopt simulate --design` to the reported energy to 1e-9."""
+    out = tmp_path / "cd"
+    result = CliRunner().invoke(main, ["optimize", "--quiet", "--vary",
+                                       "spring,trajectory,drive", "--motors", "design",
+                                       "--generations", "3", "--out", str(out)])
+    assert result.exit_code in (0, 3), result.output
+    assert "without the spring" in result.output
+    summary = json.loads((out / "codesign.json").read_text())
+    text = (out / "best_design.toml").read_text()
+    assert 'profile = "track"' in text and "ankle_sin3_rad" in text
+    again = tmp_path / "again"
+    sim = CliRunner().invoke(main, ["simulate", "--design", str(out / "best_design.toml"),
+                                    "--out", str(again)])
+    assert sim.exit_code == 0, sim.output
+    resimulated = json.loads((again / "summary.json").read_text())
+    assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
+        summary["best"]["value"], rel=1e-9)
+    assert summary["motors"][0]["no_spring"] is not None

@@ -539,7 +539,8 @@ def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: 
                                       free_length_bounds=free_length)
         settings = CoDesignSettings(vary=tuple(vary), slot=slot, task=TaskLimits(
             ankle_band=math.radians(task[0]), work_fraction=task[1]),
-            trajectory_profile=None if trajectory_profile == "design" else trajectory_profile)
+            trajectory_profile=(None if trajectory_profile == "design"
+                                else cast(Literal["track", "seed"], trajectory_profile)))
         source = motors_source or ("catalogue" if "drive" in settings.vary else "design")
         motors = (None if source == "design" else
                   catalogue_motors(None if source == "catalogue" else source))

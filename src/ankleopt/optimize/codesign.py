@@ -30,6 +30,7 @@ import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -129,7 +130,7 @@ class CoDesignSettings:
     limits: Limits = field(default_factory=lambda: Limits(motor_continuous_current=True))
     samples: int | None = None
     search_margin: float = 0.02
-    trajectory_profile: str | None = "track"
+    trajectory_profile: Literal["track", "seed"] | None = "track"
 
     def __post_init__(self) -> None:
         vary = tuple(dict.fromkeys(self.vary))

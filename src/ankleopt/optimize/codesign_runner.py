@@ -43,7 +43,12 @@ class MotorRun:
     warm_start : OptimizationResult or None
         When a spring is co-designed with other parts: the same search without the spring
         (its optimum, with a spring of zero stiffness, seeds the spring's search, so the design
-        with a spring is never worse on the search grid than the best found without).
+        with a spring is never worse on the search grid than the best found without). It is
+        exactly the search ``--vary`` without ``spring`` runs: the fair baseline.
+    no_spring : SimulationResult or None
+        The warm start's optimum simulated in full (the fair baseline's numbers).
+    no_spring_violations : tuple of str
+        What that design exceeds.
     """
 
     motor: Motor
@@ -52,6 +57,18 @@ class MotorRun:
     simulation: SimulationResult
     violations: tuple[str, ...]
     warm_start: OptimizationResult | None = None
+    no_spring: SimulationResult | None = None
+    no_spring_violations: tuple[str, ...] = ()
+
+    @property
+    def no_spring_feasible(self) -> bool:
+        return self.no_spring is not None and not self.no_spring_violations
+
+    def no_spring_value(self, objective: str) -> float:
+        """The objective of the fair baseline from its full simulation (nan without one)."""
+        if self.no_spring is None:
+            return float("nan")
+        return float(self.no_spring.summary()[OBJECTIVES[objective].summary_key])
 
     @property
     def feasible(self) -> bool:
@@ -93,6 +110,15 @@ class CoDesign:
     @property
     def feasible(self) -> bool:
         return self.best.feasible
+
+    @property
+    def best_without_spring(self) -> MotorRun | None:
+        """The run whose fair baseline (the same search without the spring) is best among the
+        feasible ones (``None`` when no spring was co-designed or none is feasible)."""
+        candidates = [r for r in self.runs if r.no_spring_feasible]
+        if not candidates:
+            return None
+        return min(candidates, key=lambda r: r.no_spring_value(self.objective))
 
 
 def full_violations(result: SimulationResult, problem: CoDesignProblem) -> tuple[str, ...]:
@@ -166,15 +192,19 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
             if progress is not None:
                 progress(_phase, generation, generations)
 
-        warm, x0 = None, None
+        warm, x0, plain = None, None, None
         if "spring" in settings.vary and len(settings.vary) > 1:
             plain = CoDesignProblem(design, replace(settings, vary=tuple(
                 v for v in settings.vary if v != "spring")), motor=motor, gait=gait)
             start = None if path is None else path.with_name(path.stem + "_no_spring.npz")
+
+            def plain_tick(generation: int, best: float, _phase: str = phase) -> None:
+                tick(generation, best, _phase + " (no spring)")
+
             warm = optimize_single(plain, objective, seed=seed, generations=generations,
                                    population=population, checkpoint=start,
                                    resume=resume and start is not None and start.exists(),
-                                   progress=lambda g, b, _p=phase: tick(g, b, _p + " (no spring)"))
+                                   progress=plain_tick)
             x0 = problem.without_spring(dict(zip(plain.names, np.asarray(warm.x, dtype=float),
                                                  strict=True)))
         result = optimize_single(problem, objective, seed=seed, generations=generations,
@@ -182,8 +212,12 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
                                  resume=resume and path is not None and path.exists(),
                                  progress=tick, x0=x0)
         full = simulate(result.best_design, gait)
+        baseline = None if warm is None else simulate(warm.best_design, gait)
         runs.append(MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                             violations=full_violations(full, problem), warm_start=warm))
+                             violations=full_violations(full, problem), warm_start=warm,
+                             no_spring=baseline,
+                             no_spring_violations=() if baseline is None or plain is None
+                             else full_violations(baseline, plain)))
     return CoDesign(design=design, settings=settings, objective=objective, runs=tuple(runs),
                     reference=simulate(design, gait))
 

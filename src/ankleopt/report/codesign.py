@@ -29,6 +29,40 @@ COLUMNS = {
 }
 
 
+def _no_spring(run: MotorRun) -> dict[str, Any] | None:
+    """The fair baseline of one motor: the same search without the spring, simulated."""
+    if run.no_spring is None or run.warm_start is None:
+        return None
+    summary = run.no_spring.summary()
+    drive = run.no_spring.design.drive
+    return {"feasible": run.no_spring_feasible, "violations": list(run.no_spring_violations),
+            "screw_lead_m": drive.screw.lead, "reduction_ratio": drive.reduction.ratio,
+            "search_value": float(run.warm_start.values[0]),
+            **{key: summary[key] for key in COLUMNS}}
+
+
+def spring_benefit(result: CoDesign) -> dict[str, Any] | None:
+    """What the spring buys: the best design with it against the best without it found by the
+    same search (the fair baseline), both simulated in full and within every rating; ``None``
+    when no spring was co-designed or either has no feasible design."""
+    base = result.best_without_spring
+    best = result.best
+    if base is None or base.no_spring is None or not best.feasible:
+        return None
+    with_spring, without = best.simulation.summary(), base.no_spring.summary()
+    return {"with_spring_motor": best.motor.name, "without_spring_motor": base.motor.name,
+            **{f"{name}_reduction_pct": 100.0 * (1.0 - with_spring[key] / without[key])
+               for name, key in (("energy", "electrical_energy_per_stride_J"),
+                                 ("energy_no_regeneration",
+                                  "electrical_energy_per_stride_no_regeneration_J"),
+                                 ("peak_power", "peak_electrical_power_W"),
+                                 ("peak_force", "peak_abs_actuator_force_N"))},
+            "without_spring": {key: without[key] for key in COLUMNS},
+            "means": "the best design with the spring against the best found without it by "
+                     "the same search (same trajectory and drive variables, seed and "
+                     "generations), each simulated in full"}
+
+
 def _row(run: MotorRun) -> dict[str, Any]:
     summary = run.simulation.summary()
     design = run.simulation.design
@@ -41,7 +75,7 @@ def _row(run: MotorRun) -> dict[str, Any]:
             "search_value": float(run.result.values[0]),
             **{key: summary[key] for key in COLUMNS},
             "motor_limits_exceeded": summary["motor_limits_exceeded"],
-            "warnings": summary["warnings"]}
+            "warnings": summary["warnings"], "no_spring": _no_spring(run)}
 
 
 def codesign_summary(result: CoDesign, *, command: str = "") -> dict[str, Any]:
@@ -60,6 +94,7 @@ def codesign_summary(result: CoDesign, *, command: str = "") -> dict[str, Any]:
                  "reference_value": reference[key],
                  "improvement_over_reference_pct":
                      100.0 * (1.0 - best.value(result.objective) / reference[key])},
+        "spring_benefit": spring_benefit(result),
         "reference": {key: reference[key] for key in COLUMNS} | {
             "motor_limits_exceeded": reference["motor_limits_exceeded"]},
         "inputs": design_to_dict(result.design),
@@ -77,10 +112,48 @@ def codesign_text(result: CoDesign) -> str:
              f"{objective.unit} ({100 * (1 - value / reference):.1f} % below the base design's "
              f"{reference:.4g} {objective.unit}); within every rating: "
              + ("yes" if best.feasible else "NO, exceeds " + "; ".join(best.violations))]
+    benefit = spring_benefit(result)
+    if benefit is not None:
+        lines.append(f"the spring buys {benefit['energy_reduction_pct']:.1f} % of the energy "
+                     f"and {benefit['peak_power_reduction_pct']:.1f} % of the peak electrical "
+                     f"power against the best design without a spring the same search found "
+                     f"({benefit['without_spring_motor']}: "
+                     f"{benefit['without_spring']['electrical_energy_per_stride_J']:.4g} J, "
+                     f"{benefit['without_spring']['peak_electrical_power_W']:.4g} W)")
     for run in result.runs:
-        lines.append(f"  {run.motor.name}: {run.value(result.objective):.4g} {objective.unit}"
-                     + ("" if run.feasible else f" (exceeds {'; '.join(run.violations)})"))
+        line = (f"  {run.motor.name}: {run.value(result.objective):.4g} {objective.unit}"
+                + ("" if run.feasible else f" (exceeds {'; '.join(run.violations)})"))
+        if run.no_spring is not None:
+            line += (f"; without the spring {run.no_spring_value(result.objective):.4g} "
+                     f"{objective.unit}" + ("" if run.no_spring_feasible else " (exceeds "
+                                            + "; ".join(run.no_spring_violations) + ")"))
+        lines.append(line)
     return "\n".join(lines)
+
+
+def _fair_baseline_sections(result: CoDesign, summary: dict[str, Any]) -> list[str]:
+    """The fair baseline (the same search without the spring), per motor, and the benefit."""
+    rows = [[r["motor"], "yes" if r["no_spring"]["feasible"] else
+             "no: " + "; ".join(r["no_spring"]["violations"]),
+             f"{1e3 * r['no_spring']['screw_lead_m']:.2f}",
+             f"{r['no_spring']['reduction_ratio']:.2f}",
+             *(format(r["no_spring"][k], fmt) for k, (_, fmt) in COLUMNS.items())]
+            for r in summary["motors"] if r["no_spring"] is not None]
+    if not rows:
+        return []
+    benefit = summary["spring_benefit"]
+    words = ("No design with and without the spring is within every rating, so no benefit is "
+             "stated." if benefit is None else
+             f"The spring buys {benefit['energy_reduction_pct']:.1f} % of the energy per stride "
+             f"and {benefit['peak_power_reduction_pct']:.1f} % of the peak electrical power "
+             f"against the best design without it ({html.esc(benefit['without_spring_motor'])})"
+             f".")
+    return ["<h2>The fair baseline: the same search without the spring</h2>",
+            f"<p>Each motor's trajectory and drive optimised with no spring, by the same search "
+            f"(seed, generations); its optimum, with a spring of zero stiffness, started the "
+            f"search with the spring. {words}</p>",
+            html.table(["motor", "within every rating", "screw lead [mm]",
+                        "reduction ratio [-]", *(h for h, _ in COLUMNS.values())], rows)]
 
 
 def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") -> list[Path]:
@@ -116,6 +189,7 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
         + ("Within every rating." if best.feasible else
            "<b>Exceeds: " + html.esc("; ".join(best.violations)) + "</b>") + "</p></div>",
         html.table(headings, rows),
+        *_fair_baseline_sections(result, summary),
         html.figure(out_dir / "comparison.png", "The co-designed prosthesis against the base "
                                                 "design over the cycle"),
         "<p>Files: <code>best_design.toml</code> (the whole design, motor included: "
@@ -126,4 +200,4 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
     return paths
 
 
-__all__ = ["codesign_summary", "codesign_text", "write_codesign"]
+__all__ = ["codesign_summary", "codesign_text", "spring_benefit", "write_codesign"]
