@@ -80,3 +80,13 @@ def test_every_table_of_the_report_has_units(run):
                    "peak |actuator force| [N]", "RMS current [A]", "<th>unit</th>"):
         assert header in text
     assert "<td>N/m</td>" in text and "<td>m</td>" in text
+
+
+def test_the_report_links_its_explorer_at_the_optimum(run):
+    out, _ = run
+    assert "href='explorer.html'" in (out / "report.html").read_text()
+    page = (out / "explorer.html").read_text()
+    from ankleopt.design_file import load_design
+
+    stiffness = load_design(out / "best_design.toml").springs[0].stiffness
+    assert f'["stiffness",{stiffness!r}]' in page  # opened at the optimum

@@ -205,3 +205,11 @@ def test_default_study_has_no_design_spring_case(report):
     out, _ = report
     summary = json.loads((out / "summary.json").read_text())
     assert all(m["design_springs"] is None for m in summary["modes"].values())
+
+
+def test_the_report_links_its_explorer_at_the_studys_design(report):
+    out, _ = report
+    assert "href='explorer.html'" in (out / "report.html").read_text()
+    page = (out / "explorer.html").read_text()
+    assert 1_000_000 < len(page) < 4_000_000 and "window.ankleoptExplorer" in page
+    assert '["pair","none"]' in page  # the default design has no spring

@@ -35,7 +35,7 @@ OUTPUT_NAMES = (
     "fig7_*.*", "fig8_*.*", "fig9_*.*", "motor_*.*", "timeseries.csv", "resolved_design.json",
     "actuator.*", "best_design.toml", "pareto.*", "comparison.*", "optimization.json",
     "codesign.json", "checkpoints", "kinematics.csv", "kinematics_methods.*", "mechanism.*",
-    "gait_cycle*.*",
+    "gait_cycle*.*", "explorer.html",
 )
 
 

@@ -14,6 +14,7 @@ from ankleopt.io.atomic import write_json, write_text
 from ankleopt.optimize.codesign_runner import CoDesign, MotorRun
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.report import html
+from ankleopt.report.explorer import explorer_link, write_explorer
 from ankleopt.report.plots.common import save_figure
 from ankleopt.report.plots.optimize import plot_comparison
 
@@ -84,8 +85,8 @@ def codesign_text(result: CoDesign) -> str:
 
 
 def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") -> list[Path]:
-    """Write ``best_design.toml``, ``codesign.json``, ``comparison.png/.svg`` and
-    ``report.html``; return the paths."""
+    """Write ``best_design.toml``, ``codesign.json``, ``comparison.png/.svg``,
+    ``explorer.html`` (at the best design) and ``report.html``; return the paths."""
     out_dir = Path(out_dir)
     best = result.best
     paths = [write_design(best.simulation.design, out_dir / "best_design.toml")]
@@ -102,6 +103,9 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
     headings = ["motor", "within every rating", "screw lead [mm]", "reduction ratio [-]",
                 *(heading for heading, _ in COLUMNS.values())]
     objective = OBJECTIVES[result.objective]
+    explorer = write_explorer(out_dir, best.simulation.design, result=best.simulation,
+                              title="ankleopt explorer: the co-designed prosthesis")
+    paths.append(explorer)
     sections = [
         "<h1>ankleopt co-design: spring, trajectory and drive together</h1>",
         f"<p>ankleopt {html.esc(__version__)}; regenerate with <code>"
@@ -115,6 +119,7 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
         f"{summary['best']['improvement_over_reference_pct']:.1f} % below the base design. "
         + ("Within every rating." if best.feasible else
            "<b>Exceeds: " + html.esc("; ".join(best.violations)) + "</b>") + "</p></div>",
+        explorer_link(explorer, "the co-designed prosthesis (its trajectory fixed)"),
         html.table(headings, rows),
         html.figure(out_dir / "comparison.png", "The co-designed prosthesis against the base "
                                                 "design over the cycle"),

@@ -16,6 +16,7 @@ from ankleopt.io.atomic import write_columns_csv, write_json, write_text
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.optimize.runner import SpringOptimization
 from ankleopt.report import html
+from ankleopt.report.explorer import explorer_link, write_explorer
 from ankleopt.report.plots.common import save_figure
 from ankleopt.report.plots.optimize import plot_comparison, plot_pareto
 
@@ -98,7 +99,7 @@ def _unit(variable: str) -> str:
 
 
 def _report(opt: SpringOptimization, summary: dict[str, Any], out_dir: Path,
-            command: str) -> str:
+            command: str, explorer: Path) -> str:
     s = opt.settings
     objective = s.objective
     unit = OBJECTIVES[objective].unit
@@ -129,6 +130,7 @@ def _report(opt: SpringOptimization, summary: dict[str, Any], out_dir: Path,
         f"{opt.improvement_pct(opt.no_spring):.1f} % below no spring and "
         f"{opt.improvement_pct(opt.seed_spring):.1f} % below the seed's spring (k = 1000 N/m, "
         f"links 3-4).{infeasible}</p></div>",
+        explorer_link(explorer, "the optimum"),
         html.table(["case", "energy per stride [J]", "peak electrical power [W]",
                     "peak |actuator force| [N]", "RMS current [A]", "limits exceeded"], table),
         html.table(["variable", "value", "unit", "lower bound", "upper bound", "on a bound"],
@@ -148,7 +150,8 @@ def _report(opt: SpringOptimization, summary: dict[str, Any], out_dir: Path,
 def write_optimization(opt: SpringOptimization, out_dir: str | Path, *,
                        command: str = "") -> list[Path]:
     """Write ``best_design.toml``, ``pareto.csv``/``.png``/``.svg``, ``comparison.png/.svg``,
-    ``optimization.json`` and ``report.html``; return the paths."""
+    ``optimization.json``, ``explorer.html`` (at the optimum) and ``report.html``; return the
+    paths."""
     out_dir = Path(out_dir)
     s = opt.settings
     paths = [write_design(opt.best_design, out_dir / "best_design.toml")]
@@ -173,7 +176,10 @@ def write_optimization(opt: SpringOptimization, out_dir: str | Path, *,
     paths += save_figure(plot_comparison(list(opt.cases)), out_dir, "comparison")
     summary = optimization_summary(opt, command=command)
     paths.append(write_json(out_dir / "optimization.json", summary))
-    paths.append(write_text(out_dir / "report.html", _report(opt, summary, out_dir, command)))
+    explorer = write_explorer(out_dir, opt.best_design, title="ankleopt explorer: the optimum")
+    paths.append(explorer)
+    paths.append(write_text(out_dir / "report.html",
+                            _report(opt, summary, out_dir, command, explorer)))
     return paths
 
 

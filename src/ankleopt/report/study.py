@@ -10,6 +10,7 @@ from typing import Any
 
 from ankleopt.io.atomic import write_columns_csv, write_json, write_text
 from ankleopt.report import html
+from ankleopt.report.explorer import explorer_link, write_explorer
 from ankleopt.report.plots import study as plots
 from ankleopt.report.plots.common import save_figure
 from ankleopt.study import SEED_PAIR, SEED_STIFFNESS, StudyResult, study_summary
@@ -22,7 +23,8 @@ def _fmt(value: float, digits: int = 1) -> str:
 def write_study(study: StudyResult, out_dir: str | Path, *, command: str = ""
                 ) -> tuple[list[Path], dict[str, Any]]:
     """Write the study's folder: ``report.html``, every figure as PNG and SVG,
-    ``curves.csv``, ``stiffness_scan.csv`` and ``summary.json``; return the paths and the
+    ``curves.csv``, ``stiffness_scan.csv``, ``summary.json`` and ``explorer.html`` (the
+    explorer at the study's design, linked from the report); return the paths and the
     summary."""
 
     out_dir = Path(out_dir)
@@ -74,6 +76,10 @@ def write_study(study: StudyResult, out_dir: str | Path, *, command: str = ""
                 f"<code>{html.esc(command or 'ankleopt study --out DIR')}</code>. "
                 f"Gait: {html.esc(summary['gait_source'])}. Inputs (design) are in "
                 f"<code>summary.json</code> under <code>inputs</code>.</p>"]
+    explorer = write_explorer(out_dir, s.design, title="ankleopt explorer: the study's design")
+    paths.append(explorer)
+    sections.append(explorer_link(explorer, f"the study's design "
+                                            f"({html.esc(s.design.load_mode.value)} mode)"))
     headline = []
     for m in s.modes:
         d = summary["modes"][m.mode.value]
