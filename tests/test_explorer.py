@@ -152,3 +152,15 @@ def test_every_mode_is_offered() -> None:
     text = explorer_html(explorer_data(Design()))
     for mode in SpringMode:
         assert f'"{mode.value}"' in text
+
+
+def test_a_missing_browser_skips_the_browser_tests_but_fails_them_under_ci(monkeypatch):
+    import browser
+
+    monkeypatch.setattr(browser.shutil, "which", lambda name: None)
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="CI=true and no browser"):
+        browser.require_browser()
+    monkeypatch.setenv("CI", "false")
+    with pytest.raises(pytest.skip.Exception, match="chromium"):
+        browser.require_browser()

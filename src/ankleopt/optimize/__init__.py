@@ -28,7 +28,7 @@ _LAZY = {
 
 #: The subpackage's modules, reachable as attributes.
 _MODULES = frozenset({"chain", "checkpoint", "codesign", "codesign_runner", "kernel",
-                      "objectives", "problem", "runner", "search"})
+                      "objectives", "problem", "runner", "search", "explore"})
 
 
 def __getattr__(name: str) -> Any:

@@ -74,8 +74,11 @@ def _spring_state(spring: Spring | None, geometry: LinkageGeometry) -> dict[str,
     a, b = spring.attachments(geometry)
     engage, release = spring.window
     preload_given = spring.free_length is None and spring.preload != 0.0
+    # a clutched spring has none (its clutch sets it): keep the seed's rule ready, for when
+    # the page switches it to another kind
     free_length = (spring.resolved_free_length(geometry) if not spring.mode.is_clutched
-                   else 0.0)
+                   else Spring(pair=spring.pair, stiffness=spring.stiffness, attachment_a=a,
+                               attachment_b=b).resolved_free_length(geometry))
     return {"pair": spring.label, "mode": spring.mode.value, "stiffness": spring.stiffness,
             "length_spec": "preload" if preload_given else "free_length",
             "free_length": free_length, "preload": spring.preload,
@@ -144,10 +147,17 @@ def _motor_entry(motor: Motor, label: str) -> dict[str, Any]:
 
 def _toml_head(design: Design) -> str:
     """The design file without the edited spring, the screw, the reduction and the motor,
-    which the page writes from its state (the design's other springs stay)."""
+    which the page writes from its state (the design's other springs stay); its data files
+    named by absolute path."""
     data = design_to_dict(design)
     for section in ("screw", "reduction", "motor"):
         data.pop(section, None)
+    # the downloaded file lands anywhere: its data files by absolute path
+    for section, keys in (("gait", ("file", "forces_file", "moments_file")),
+                          ("stroke", ("file",))):
+        for key in keys:
+            if key in data.get(section, {}):
+                data[section][key] = str(Path(data[section][key]).resolve())
     return ("# ankleopt design file written by the explorer (ankleopt explore), SI units\n"
             + tomli_w.dumps(data))
 
