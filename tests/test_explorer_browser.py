@@ -293,3 +293,54 @@ def test_the_readme_screenshot(browser: Any, tmp_path: Path, gait: Any) -> None:
     shot = ARTEFACTS / "explorer_readme.png"
     browser.save_screenshot(str(shot))
     print(f"screenshot: {shot}")
+
+
+def test_every_kind_of_control_reaches_the_law(browser: Any, page: Path, gait: Any) -> None:
+    """Through the controls: a clutched window that wraps, a preload, then a design the
+    engine refuses (both attachment points at O), which the page names instead of a number."""
+    open_page(browser, page)
+    choose(browser, "mode", "clutched")
+    type_into(browser, "stiffness", "60")
+    type_into(browser, "engage", "90")
+    type_into(browser, "release", "50")
+    numbers = exact(browser)
+    assert (numbers["state"]["engage"], numbers["state"]["release"]) == (0.9, 0.5)
+    clutched = design_of_state(DESIGN, numbers["state"])
+    assert clutched.springs[0].window == (0.9, 0.5)
+    assert_page_equals_python(numbers, clutched, gait)
+    choose(browser, "mode", "tension-only")
+    choose(browser, "length_spec", "preload at the shortest stroke")
+    type_into(browser, "preload", "-150")
+    numbers = exact(browser)
+    preloaded = design_of_state(DESIGN, numbers["state"])
+    assert preloaded.springs[0].preload == -150.0 and preloaded.springs[0].free_length is None
+    assert_page_equals_python(numbers, preloaded, gait)
+    choose(browser, "pair", "links 1-2")
+    for name in ("a_x", "a_y", "b_x", "b_y"):
+        type_into(browser, name, "0")
+    numbers = exact(browser)
+    assert numbers["state"]["a"] == [0, 0] and numbers["state"]["b"] == [0, 0]
+    assert "coincide" in numbers["error"]
+    assert "cannot be evaluated" in displayed(browser)
+    with pytest.raises(AnkleoptError, match="coincide"):
+        simulate(design_of_state(DESIGN, numbers["state"]), gait)
+
+
+def test_the_linkage_is_animated_over_the_cycle(browser: Any, page: Path) -> None:
+    open_page(browser, page)
+    start = browser.execute_script("return window.ankleoptExplorer.frame;")
+    browser.execute_script(
+        "Bokeh.index.find_one(Bokeh.documents[0].get_model_by_name('play'))"
+        ".button_el.click();")
+    frames = []
+    for _ in range(4):
+        time.sleep(0.3)
+        frames.append(browser.execute_script("return window.ankleoptExplorer.frame;"))
+    assert frames[0] != start and len(set(frames)) > 1
+    slider = browser.execute_script(
+        "return Bokeh.documents[0].get_model_by_name('frame').value;")
+    assert slider > 0.0  # the slider follows the animation
+    links = browser.execute_script(
+        "return Bokeh.documents[0].get_model_by_name('drawing').renderers"
+        ".map(r => r.data_source.data.xs ? r.data_source.data.xs.length : -1);")
+    assert 5 in links  # the four links and the screw are drawn
