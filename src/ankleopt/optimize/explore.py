@@ -162,9 +162,9 @@ def _toml_head(design: Design) -> str:
             + tomli_w.dumps(data))
 
 
-def _fixed_toml(values: dict[str, Any], skip: str) -> str:
+def _fixed_toml(values: dict[str, Any]) -> str:
     """The keys of a section the page does not edit, as TOML lines."""
-    return tomli_w.dumps({k: v for k, v in values.items() if k != skip})
+    return tomli_w.dumps(values)
 
 
 def explorer_data(design: Design, *, result: SimulationResult | None = None,
@@ -217,21 +217,10 @@ def explorer_data(design: Design, *, result: SimulationResult | None = None,
         basis[pair] = {"values": np.ascontiguousarray(full.values.reshape(-1)),
                        "derivatives": np.ascontiguousarray(full.derivatives.reshape(-1)),
                        "at_min": [float(v) for v in at_min.values[:, 0]]}
-    points: dict[str, list[tuple[float, float]]] = {f"link{i}": [] for i in range(1, 5)}
+    held: dict[str, tuple[float, float] | None] = {f"link{i}": None for i in range(1, 5)}
     if edited is not None:
-        a, b = edited.attachments(geometry)
-        points[edited.pair[0]].append(a)
-        points[edited.pair[1]].append(b)
-    regions = {}
-    for link, held in points.items():
-        region = _region(geometry, link, None)
-        for point in held:
-            grown = _region(geometry, link, point)
-            region = {"x": [min(region["x"][0], grown["x"][0]),
-                            max(region["x"][1], grown["x"][1])],
-                      "y": [min(region["y"][0], grown["y"][0]),
-                            max(region["y"][1], grown["y"][1])]}
-        regions[link] = region
+        held[edited.pair[0]], held[edited.pair[1]] = edited.attachments(geometry)
+    regions = {link: _region(geometry, link, point) for link, point in held.items()}
     drive = design.drive
     own, *catalogue = explorer_motors(design, extra_motors)
     motors = [_motor_entry(own, f"the design's: {own.name}")]
@@ -276,8 +265,8 @@ def explorer_data(design: Design, *, result: SimulationResult | None = None,
         "toml": {"head": _toml_head(without),
                  "screw": _fixed_toml({"efficiency_driving": screw.efficiency_driving,
                                        "efficiency_backdriven": screw.efficiency_backdriven,
-                                       "inertia_kg_m2": screw.inertia}, ""),
-                 "reduction": _fixed_toml({"efficiency": reduction.efficiency}, "")},
+                                       "inertia_kg_m2": screw.inertia}),
+                 "reduction": _fixed_toml({"efficiency": reduction.efficiency})},
         "gait": {"period": gait.period, "samples": int(gait.time.size),
                  "toe_off_fraction": gait.toe_off_fraction,
                  "opposite_toe_off_fraction": gait.opposite_toe_off_fraction,
