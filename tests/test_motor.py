@@ -405,8 +405,9 @@ def test_screw_efficiencies_follow_the_lead_angle_by_the_power_screw_law():
     screw = BallScrew()
     assert screw.with_lead(screw.lead) is screw
     lam0 = math.atan(screw.lead / (math.pi * screw.diameter))
-    phi_d = brentq(lambda p: math.tan(lam0) / math.tan(lam0 + p) - 0.90, 0.0, 0.5, xtol=1e-16, rtol=1e-15)
-    phi_b = brentq(lambda p: math.tan(lam0 - p) / math.tan(lam0) - 0.80, 0.0, lam0, xtol=1e-16, rtol=1e-15)
+    tight = {"xtol": 1e-16, "rtol": 1e-15}
+    phi_d = brentq(lambda p: math.tan(lam0) / math.tan(lam0 + p) - 0.90, 0.0, 0.5, **tight)
+    phi_b = brentq(lambda p: math.tan(lam0 - p) / math.tan(lam0) - 0.80, 0.0, lam0, **tight)
     previous = (0.0, 0.0)
     for lead in (0.0008, 0.001, 0.0025, 0.005, 0.01):
         other = screw.with_lead(lead)
