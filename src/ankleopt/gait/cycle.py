@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -195,6 +195,14 @@ class GaitCycle:
                            MappingProxyType(dict(self.periodicity_mismatch)))
         object.__setattr__(self, "notes", tuple(str(n) for n in self.notes))
 
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]:
+        """Pickle as the constructor's arguments (the read-only mappings as plain dicts), so a
+        cycle can be sent to another process (a Dask worker) and rebuilt there, checked."""
+        state = {f.name: getattr(self, f.name) for f in fields(self)}
+        state["signals"] = dict(self.signals)
+        state["periodicity_mismatch"] = dict(self.periodicity_mismatch)
+        return _rebuild_gait_cycle, (state,)
+
     @property
     def samples(self) -> int:
         """Number of grid samples ``n``."""
@@ -332,6 +340,11 @@ class GaitEvents:
     heel_strikes: NDArray[np.float64]
     toe_offs: NDArray[np.float64]
     threshold: float
+
+
+def _rebuild_gait_cycle(state: dict[str, Any]) -> GaitCycle:
+    """A :class:`GaitCycle` from its pickled arguments (:meth:`GaitCycle.__reduce__`)."""
+    return GaitCycle(**state)
 
 
 def detect_gait_events(time: ArrayLike, vertical_force: ArrayLike, threshold: float
