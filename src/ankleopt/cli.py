@@ -550,5 +550,52 @@ def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: 
     _execute(out_dir, body, resumable=True, resume=resume)
 
 
+#: ``population``'s exit code when some trials could not be loaded or some cycles not
+#: simulated: the others' results are written and every error is named (README, "Trial sets
+#: and populations").
+EXIT_SOME_TRIALS_FAILED = 4
+
+
+@main.command()
+@click.option("--trials", "trials_source", required=True, metavar="SOURCE",
+              help="The trial set: a manifest (.toml or .csv), a folder, a glob in quotes "
+                   "('data/*.csv') or a bundled set (schwartz2008, subject01).")
+@DESIGN_OPTION
+@click.option("--load-mode", type=click.Choice(["stance", "free-swing"]), default=None,
+              help="Override the design's load mode (default: the design's, stance).")
+@click.option("--body-mass", type=click.FloatRange(10.0, 300.0), metavar="KG",
+              help="Body mass [kg] for the trials whose manifest entry and files state none.")
+@click.option("--samples", type=click.IntRange(32, 100_000), default=None,
+              help="Samples per cycle (default: the manifest's, else 1000).")
+@OUT_OPTION
+def population(trials_source: str, design_file: Path | None, load_mode: str | None,
+               body_mass: float | None, samples: int | None, out_dir: Path) -> None:
+    """Run a design, no spring and the seed's spring over every cycle of a trial set.
+
+    Writes population.csv (one row per cycle and case), the distributions as PNG and SVG,
+    summary.json and report.html. Exit code 4 when some trials could not be loaded or some
+    cycles not simulated (the rest are written; every error is named); 2 when none loads.
+    """
+    from dataclasses import replace
+
+    from ankleopt.population import run_population
+    from ankleopt.report.population import population_text, write_population
+    from ankleopt.simulation import LoadMode
+    from ankleopt.trials import load_trial_set
+
+    def body(folder: Path) -> Outcome:
+        design = _design(design_file)
+        if load_mode is not None:
+            design = replace(design, load_mode=LoadMode(load_mode))
+        trial_set = load_trial_set(trials_source, body_mass=body_mass, samples=samples)
+        result = run_population(trial_set, design)
+        paths, summary = write_population(result, folder, command=_command_line())
+        code = (EXIT_SOME_TRIALS_FAILED if summary["load_errors"] or summary["simulation_errors"]
+                else EXIT_OK)
+        return Outcome(population_text(result, summary), paths, exit_code=code)
+
+    _execute(out_dir, body)
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()
