@@ -5,6 +5,7 @@ PopulationResult`; they compute nothing."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -32,7 +33,8 @@ def _distribution(ax: Axes, result: PopulationResult, metric: str, label: str) -
     shown = [d if d.size else np.array([np.nan]) for d in data]
     if all(d.size >= 5 for d in data):  # enough cycles for a violin to mean something
         parts = ax.violinplot(shown, positions=positions, showextrema=False)
-        for body, case in zip(parts["bodies"], result.cases, strict=True):
+        bodies: list[Any] = list(parts["bodies"])
+        for body, case in zip(bodies, result.cases, strict=True):
             body.set_facecolor(CASE_COLOURS[case])
             body.set_alpha(0.35)
     ax.boxplot(shown, positions=positions, widths=0.25,
