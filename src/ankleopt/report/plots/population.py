@@ -33,7 +33,7 @@ def _distribution(ax: Axes, result: PopulationResult, metric: str, label: str) -
     shown = [d if d.size else np.array([np.nan]) for d in data]
     if all(d.size >= 5 for d in data):  # enough cycles for a violin to mean something
         parts = ax.violinplot(shown, positions=positions, showextrema=False)
-        bodies: list[Any] = list(parts["bodies"])
+        bodies: Any = parts["bodies"]
         for body, case in zip(bodies, result.cases, strict=True):
             body.set_facecolor(CASE_COLOURS[case])
             body.set_alpha(0.35)
