@@ -565,11 +565,14 @@ EXIT_SOME_TRIALS_FAILED = 4
               help="Override the design's load mode (default: the design's, stance).")
 @click.option("--body-mass", type=click.FloatRange(10.0, 300.0), metavar="KG",
               help="Body mass [kg] for the trials whose manifest entry and files state none.")
+@click.option("--height", type=click.FloatRange(0.5, 2.5), metavar="M",
+              help="Body height [m] for the trials whose manifest entry and files state none.")
 @click.option("--samples", type=click.IntRange(32, 100_000), default=None,
               help="Samples per cycle (default: the manifest's, else 1000).")
 @OUT_OPTION
 def population(trials_source: str, design_file: Path | None, load_mode: str | None,
-               body_mass: float | None, samples: int | None, out_dir: Path) -> None:
+               body_mass: float | None, height: float | None, samples: int | None,
+               out_dir: Path) -> None:
     """Run a design, no spring and the seed's spring over every cycle of a trial set.
 
     Writes population.csv (one row per cycle and case), the distributions as PNG and SVG,
@@ -587,7 +590,8 @@ def population(trials_source: str, design_file: Path | None, load_mode: str | No
         design = _design(design_file)
         if load_mode is not None:
             design = replace(design, load_mode=LoadMode(load_mode))
-        trial_set = load_trial_set(trials_source, body_mass=body_mass, samples=samples)
+        trial_set = load_trial_set(trials_source, body_mass=body_mass, height=height,
+                                   samples=samples)
         result = run_population(trial_set, design)
         paths, summary = write_population(result, folder, command=_command_line())
         code = (EXIT_SOME_TRIALS_FAILED if summary["load_errors"] or summary["simulation_errors"]
