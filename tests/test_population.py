@@ -239,3 +239,34 @@ def test_command_on_an_opensim_folder_needs_a_body_mass(tmp_path: Path) -> None:
     for row, expected in zip(rows, bundled.rows, strict=True):
         assert float(row["electrical_energy_per_stride_J"]) == pytest.approx(
             expected["electrical_energy_per_stride_J"], rel=1e-9)
+
+
+def test_readme_population_numbers() -> None:
+    """The README's population table is what run_population gives on schwartz2008 with
+    docs/population_design.toml (the command named next to it)."""
+    import re
+
+    from ankleopt.design_file import load_design
+
+    root = Path(__file__).resolve().parent.parent
+    text = (root / "README.md").read_text(encoding="utf-8")
+    block = text.split("<!-- population-numbers")[1].split("\n\n")[0]
+    rows = [line for line in block.splitlines()[3:] if line.startswith("| ")]
+    result = run_population(load_trial_set("schwartz2008"),
+                            load_design(root / "docs" / "population_design.toml"))
+    summary = population_summary(result)
+    assert len(rows) == 3
+    for line, case in zip(rows, ("design", "no_spring", "seed"), strict=True):
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        c = summary["cases"][case]
+        for cell, metric, digits in ((cells[1], "electrical_energy_per_stride_J", 2),
+                                     (cells[2], "peak_abs_actuator_force_N", 1),
+                                     (cells[3], "peak_electrical_power_W", 1)):
+            st = c["statistics"][metric]
+            assert cell == (f"{st['median']:.{digits}f} ({st['min']:.{digits}f}-"
+                            f"{st['max']:.{digits}f})"), (case, metric)
+        assert cells[4] == f"{c['feasible_cycles']} of {c['cycles']}"
+        assert cells[5] == c["worst"]["energy"]["cycle"].split("/")[0]
+    margin = summary["cases"]["design"]["worst"]["rating_margin"]
+    assert f"the smallest margin, {margin['min_rating_margin_pct']:.1f} %, at the " \
+           f"{margin['cycle'].split('/')[0]} speed" in " ".join(text.split())

@@ -29,6 +29,7 @@ COMMANDS = {
     "simulate": ["simulate"],
     "study": ["study", "--quiet", "--stiffness", "0,1000", "--pairs", "3-4,2-3"],
     "optimize": ["optimize", "--quiet", "--generations", "2"],
+    "population": ["population", "--trials", "subject01", "--samples", "200"],
 }
 
 

@@ -51,6 +51,8 @@ _SUBMODULES = frozenset({
     "io", "geometry", "kinematics", "gait", "stroke", "inertia", "dynamics", "springs", "drive",
     "metrics", "simulation", "design_file", "study", "optimize", "report", "units", "cli",
 })
+#: trial sets and populations (``ankleopt population``)
+_SUBMODULES = _SUBMODULES | {"trials", "population"}
 
 
 def __getattr__(name: str) -> Any:
