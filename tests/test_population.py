@@ -244,7 +244,6 @@ def test_command_on_an_opensim_folder_needs_a_body_mass(tmp_path: Path) -> None:
 def test_readme_population_numbers() -> None:
     """The README's population table is what run_population gives on schwartz2008 with
     docs/population_design.toml (the command named next to it)."""
-    import re
 
     from ankleopt.design_file import load_design
 
