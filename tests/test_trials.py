@@ -300,6 +300,22 @@ def test_schwartz2008_five_speeds_against_the_paper() -> None:
         file_peak = max(float(r[column]) for r in raw[1:])
         assert np.degrees(g.knee_flexion.max()) == pytest.approx(file_peak, abs=0.7)
         assert knee - 6.5 < file_peak < knee
+    # the data README's table and sentences (src/ankleopt/data/schwartz2008/README.md)
+    text = " ".join((SCHWARTZ / "README.md").read_text().split())
+    for c in ts.cycles:
+        g = c.gait
+        v_star, f_star, foot_off = PAPER[c.trial][3:6]
+        stride = 2.0 / (f_star * math.sqrt(9.80665 / leg))
+        speed = v_star * math.sqrt(9.80665 * leg)
+        row = (f"| {c.trial} | {v_star:.4f} | {f_star:.4f} | {speed:.3f} | {stride:.3f} | "
+               f"{foot_off} | {100 * g.toe_off_fraction:.1f} |")
+        assert row in text, row
+    offsets = [100 * (1 - c.gait.period / (2.0 / (PAPER[c.trial][4]
+                                                  * math.sqrt(9.80665 / leg))))
+               for c in ts.cycles]
+    assert f"{min(offsets):.2f}-{max(offsets):.2f} % after 0 %" in text
+    moments = [-c.gait.ankle_moment.min() / c.gait.body_mass for c in ts.cycles]
+    assert f"{min(moments):.2f}-{max(moments):.2f} N m/kg over the five groups" in text
 
 
 def test_schwartz2008_loads_scale_with_a_given_mass(tmp_path: Path) -> None:
