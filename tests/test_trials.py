@@ -192,6 +192,8 @@ def test_each_failing_side_is_named(trials_dir: Path) -> None:
     ('schema_version = 1\n[defaults]\nfile = "a.csv"\n[[trials]]\nfile = "a.csv"\n',
      r"defaults\.file.*unknown key"),
     ('schema_version = 1\ntrials = []\n', r"declares no trial"),
+    ('schema_version = 1\n[[trials]]\nfile = "a.csv"\nside = "both"\n',
+     r"#1: side = 'both' for a\.csv: a CSV holds one foot"),
 ])
 def test_manifest_errors_name_the_field(tmp_path: Path, text: str, match: str) -> None:
     with pytest.raises(ManifestError, match=match):

@@ -301,6 +301,9 @@ def _spec(options: Mapping[str, Any], label: str, where: str) -> TrialSpec:
     path = arguments.get("path")
     opensim = path is None or Path(path).suffix.lower() in _OPENSIM_SUFFIXES
     side = options.get("side") or ("both" if opensim else "right")
+    if side == "both" and not opensim:
+        raise ManifestError(f"{where}: side = 'both' for {Path(path or '').name}: a CSV holds "
+                            f"one foot; give side = 'right' or 'left' (one trial per foot)")
     sides: tuple[Side, ...] = ("right", "left") if side == "both" else (cast(Side, side),)
     try:
         source = GaitSource(side=sides[0], spelling="design", **arguments)
