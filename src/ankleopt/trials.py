@@ -22,7 +22,8 @@ their units (:data:`ankleopt.design_file.GAIT`: ``file``, ``forces_file``, ``mom
 ``body_mass_kg``, ``height_m``, ``floor_height_m`` or ``_mm``, ``pelvis_tilt_rad`` or
 ``_deg``), plus ``label`` (default: the file's name) and ``speed_m_s`` (the walking speed,
 when known). ``side`` may also be ``"both"``: the default for OpenSim files and the bundled
-trial; a CSV holds one foot, ``"right"`` unless given. ``cycle`` defaults to ``"all"``.
+trial; a CSV holds one foot, ``"right"`` unless given (``"both"`` is an error there).
+``cycle`` defaults to ``"all"``.
 File names are relative to the manifest. See ``docs/trials.md``.
 
 A folder or a glob: each ``.csv`` is a trial (label: its name without ``.csv``), and each
