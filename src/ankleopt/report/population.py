@@ -73,6 +73,28 @@ def write_population(result: PopulationResult, out_dir: str | Path, *, command: 
     return paths, summary
 
 
+#: The report lists every cycle when there are at most this many (else: population.csv).
+PER_CYCLE_ROWS = 100
+
+
+def _cycle_table(result: PopulationResult) -> str:
+    """Energy per stride and the smallest rating margin of every cycle, one column per case."""
+    by_cycle: dict[str, dict[str, dict[str, Any]]] = {}
+    for row in result.rows:
+        by_cycle.setdefault(row["cycle"], {})[row["case"]] = row
+    header = ["cycle", "speed [m/s]"]
+    header += [f"{c}: energy per stride [J]" for c in result.cases]
+    header += [f"{c}: smallest rating margin [%]" for c in result.cases]
+    rows = []
+    for cycle, cases in by_cycle.items():
+        first = next(iter(cases.values()))
+        cells: list[object] = [cycle, _number(first["speed_m_s"], 2)]
+        cells += [_number(cases[c]["electrical_energy_per_stride_J"], 2) for c in result.cases]
+        cells += [_number(cases[c]["min_rating_margin_pct"], 1) for c in result.cases]
+        rows.append(cells)
+    return "<h2>Every cycle</h2>" + html.table(header, rows)
+
+
 def _report(result: PopulationResult, summary: dict[str, Any], pngs: dict[str, Path]) -> str:
     s = summary
     sections = [f"<h1>Population: {html.esc(s['trial_set'])}</h1>",
@@ -111,9 +133,11 @@ def _report(result: PopulationResult, summary: dict[str, Any], pngs: dict[str, P
                                    _number(w[metric], 2)])
     sections.append("<h2>Worst cycles</h2>" + html.table(
         ["case", "worst by", "cycle", "metric", "value"], worst_rows))
-    captions = {"population_distributions": "Energy per stride, peak actuator force, peak "
-                "electrical power and the smallest rating margin: one dot per cycle, box = "
-                "quartiles",
+    if len(s["cycles"]) <= PER_CYCLE_ROWS:
+        sections.append(_cycle_table(result))
+    captions = {"population_distributions": "Energy per stride (with and without "
+                "regeneration), peak actuator force and power, peak electrical power and the "
+                "smallest rating margin: one dot per cycle, box = quartiles",
                 "population_margins": "Every rating's margin per case (below 0: exceeded)",
                 "population_speed": "Against the walking speed given in the manifest"}
     sections += [html.figure(png, captions[stem]) for stem, png in pngs.items()]

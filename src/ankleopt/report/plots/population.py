@@ -17,7 +17,10 @@ from ankleopt.report.plots.common import new_figure
 #: (metric, axis label with its unit), the distributions figure's panels.
 PANELS = (
     ("electrical_energy_per_stride_J", "electrical energy per stride [J]"),
+    ("electrical_energy_per_stride_no_regeneration_J",
+     "electrical energy per stride,\nno regeneration [J]"),
     ("peak_abs_actuator_force_N", "peak |actuator force| [N]"),
+    ("peak_actuator_power_W", "peak actuator power [W]"),
     ("peak_electrical_power_W", "peak electrical power [W]"),
     ("min_rating_margin_pct", "smallest rating margin [%]"),
 )
@@ -50,10 +53,11 @@ def _distribution(ax: Axes, result: PopulationResult, metric: str, label: str) -
 
 
 def plot_distributions(result: PopulationResult) -> Figure:
-    """Energy per stride, peak actuator force, peak electrical power and the smallest rating
-    margin over every cycle: a box (quartiles, whiskers 1.5 IQR) per case, a violin when there
-    are at least five cycles, every cycle a dot."""
-    fig, axes = new_figure(2, 2, width=7.5, height=5.6, sharex=False)
+    """Energy per stride (with the design's regeneration and with none), peak actuator force
+    and power, peak electrical power and the smallest rating margin over every cycle: a box
+    (quartiles, whiskers 1.5 IQR) per case, a violin when there are at least five cycles,
+    every cycle a dot."""
+    fig, axes = new_figure(2, 3, width=10.0, height=5.6, sharex=False)
     for ax, (metric, label) in zip(axes.flat, PANELS, strict=True):
         _distribution(ax, result, metric, label)
     n = len(result.trial_set.cycles)
