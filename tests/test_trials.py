@@ -9,10 +9,13 @@ import pickle
 import shutil
 import subprocess
 import sys
+from functools import cache
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ankleopt.errors import GaitDataError
 from ankleopt.gait import BUNDLED_DATA_DIRECTORY, load_gait, write_gait_csv
@@ -346,3 +349,46 @@ def test_conversion_script_reproduces_the_bundled_files() -> None:
                            "--check"], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stderr
     assert "reproduce exactly" in done.stderr
+
+
+# --- property: any valid manifest of the bundled files, TOML or CSV ------------------------
+
+@cache
+def _bundled_free_speed_cycles() -> dict[str, object]:
+    return {c.trial: c.gait for c in load_trial_set("schwartz2008", samples=200).cycles}
+
+
+@settings(max_examples=12, deadline=None)
+@given(order=st.permutations(list(PAPER)),
+       masses=st.lists(st.one_of(st.none(), st.floats(20.0, 150.0)), min_size=5, max_size=5),
+       speeds=st.lists(st.one_of(st.none(), st.floats(0.1, 3.0)), min_size=5, max_size=5),
+       toml=st.booleans())
+def test_any_manifest_loads_in_its_order_with_its_masses(tmp_path_factory, order, masses,
+                                                         speeds, toml) -> None:
+    folder = tmp_path_factory.mktemp("m")
+    base = _bundled_free_speed_cycles()
+    if toml:
+        text = "schema_version = 1\n[defaults]\nsamples = 200\n"
+        for name, mass, speed in zip(order, masses, speeds, strict=True):
+            text += f'[[trials]]\nlabel = "{name}"\nfile = "{SCHWARTZ / (name + ".csv")}"\n'
+            text += "" if mass is None else f"body_mass_kg = {mass!r}\n"
+            text += "" if speed is None else f"speed_m_s = {speed!r}\n"
+        path = write_toml(folder, text)
+    else:
+        lines = ["label,file,body_mass_kg,speed_m_s,samples"]
+        lines += [f"{n},{SCHWARTZ / (n + '.csv')},{'' if m is None else repr(m)},"
+                  f"{'' if v is None else repr(v)},200"
+                  for n, m, v in zip(order, masses, speeds, strict=True)]
+        path = folder / "m.csv"
+        path.write_text("\n".join(lines) + "\n")
+    ts = load_trial_set(path)
+    assert ts.labels == tuple(f"{n}/right/cycle0" for n in order)
+    assert ts.errors == ()
+    for c, mass, speed in zip(ts.cycles, masses, speeds, strict=True):
+        assert c.speed == speed
+        expected = 72.6 if mass is None else mass
+        assert c.gait.body_mass == expected
+        scale = expected / 72.6
+        np.testing.assert_allclose(c.gait.ankle_moment, base[c.trial].ankle_moment * scale,
+                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_array_equal(c.gait.ankle_angle, base[c.trial].ankle_angle)
