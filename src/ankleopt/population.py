@@ -9,10 +9,10 @@ holds the electrical energy per stride (with the design's regeneration and with 
 peak actuator force, the peak electrical power, every rating's margin, the task values and,
 where the trial's speed is known, the energy per metre walked.
 
-The rows are computed by a **map** over ``(case, design, cycle)`` tasks: :func:`serial_map`
-by default, or any ``mapper(function, tasks) -> results`` in the same order (a Dask map, for
-instance: the task function :func:`evaluate_task` and its arguments pickle). Results do not
-depend on the mapper.
+The rows are computed by a **map** over one task per cycle (every case's design and the
+cycle, :data:`Task`): :func:`serial_map` by default, or any ``mapper(function, tasks) ->
+results`` in the same order (a Dask map, for instance: the task function
+:func:`evaluate_task` and its arguments pickle). Results do not depend on the mapper.
 
 Each cycle keeps its own body mass and height: the design's ``[subject] body_mass_kg`` is not
 applied (it would make every subject one mass), and its ``height_m`` only fills in for a cycle
@@ -38,6 +38,7 @@ __all__ = [
     "METRICS",
     "RATINGS",
     "PopulationResult",
+    "Task",
     "case_designs",
     "evaluate_cycle",
     "evaluate_task",
@@ -154,10 +155,15 @@ def evaluate_cycle(design: Design, cycle: TrialCycle, *, case: str = "design"
     return row
 
 
-def evaluate_task(task: tuple[str, Design, TrialCycle]) -> dict[str, Any]:
-    """:func:`evaluate_cycle` on one ``(case, design, cycle)`` task (what a map runs)."""
-    case, design, cycle = task
-    return evaluate_cycle(design, cycle, case=case)
+#: One task of the map: every case's ``(name, design)`` and one cycle.
+Task = tuple[tuple[tuple[str, Design], ...], TrialCycle]
+
+
+def evaluate_task(task: Task) -> list[dict[str, Any]]:
+    """:func:`evaluate_cycle` for every case on one cycle (what a map runs): one task per
+    cycle, so a worker receives each cycle once and a task lasts every case's simulation."""
+    cases, cycle = task
+    return [evaluate_cycle(design, cycle, case=name) for name, design in cases]
 
 
 def serial_map(function: Callable[[T], R], items: Sequence[T]) -> list[R]:
@@ -217,7 +223,7 @@ class PopulationResult:
 
 
 def run_population(trial_set: TrialSet, design: Design | None = None, *,
-                   mapper: Mapper[tuple[str, Design, TrialCycle], dict[str, Any]] | None = None
+                   mapper: Mapper[Task, list[dict[str, Any]]] | None = None
                    ) -> PopulationResult:
     """Simulate every cycle of ``trial_set`` for each case (see the module docstring).
 
@@ -228,7 +234,8 @@ def run_population(trial_set: TrialSet, design: Design | None = None, *,
     design : Design, optional
         Default: the bundled defaults (no spring: then the cases are no spring and seed).
     mapper : callable, optional
-        ``mapper(function, tasks) -> results``, in order; default :func:`serial_map`.
+        ``mapper(function, tasks) -> results``, in order (one task per cycle: :data:`Task`,
+        :func:`evaluate_task`); default :func:`serial_map`.
 
     Returns
     -------
@@ -236,11 +243,11 @@ def run_population(trial_set: TrialSet, design: Design | None = None, *,
     """
     design = design or Design()
     cases = case_designs(design)
-    tasks = [(name, case_design, cycle) for cycle in trial_set.cycles
-             for name, case_design in cases]
-    rows = (mapper or serial_map)(evaluate_task, tasks)
-    if len(rows) != len(tasks):
-        raise AnkleoptError(f"the map returned {len(rows)} rows for {len(tasks)} tasks")
+    tasks: list[Task] = [(cases, cycle) for cycle in trial_set.cycles]
+    results = (mapper or serial_map)(evaluate_task, tasks)
+    if len(results) != len(tasks):
+        raise AnkleoptError(f"the map returned {len(results)} results for {len(tasks)} tasks")
+    rows = [row for result in results for row in result]
     return PopulationResult(rows=tuple(rows), cases=tuple(n for n, _ in cases),
                             trial_set=trial_set, design=design)
 
