@@ -30,6 +30,7 @@ COMMANDS = {
     "study": ["study", "--quiet", "--stiffness", "0,1000", "--pairs", "3-4,2-3"],
     "optimize": ["optimize", "--quiet", "--generations", "2"],
     "explore": ["explore"],
+    "population": ["population", "--trials", "subject01", "--samples", "200"],
 }
 
 
