@@ -12,6 +12,7 @@ Python.
 
 from __future__ import annotations
 
+from html import escape
 from pathlib import Path
 from typing import Any, cast
 
@@ -125,7 +126,7 @@ def explorer_html(data: dict[str, Any], *, title: str = "ankleopt explorer") -> 
     widgets["frame"] = frame
     play = Toggle(label="▶ animate the gait cycle", active=False, width=200, name="play")
     play.js_on_change("active", CustomJS(code=ON_PLAY))
-    download = Button(label="Download this design (design.toml)", button_type="success",
+    download = Button(label="Download this design (explorer_design.toml)", button_type="success",
                       width=290, name="download")
     download.js_on_event("button_click", CustomJS(code=ON_DOWNLOAD))
 
@@ -195,16 +196,17 @@ def explorer_html(data: dict[str, Any], *, title: str = "ankleopt explorer") -> 
     gait = data["gait"]
     fixed = data["fixed_springs"]
     intro = Div(width=1340, text=(
-        f"<h2 style='margin:0.2em 0'>{title}</h2><p style='margin:0.2em 0'>"
-        f"{gait['load_mode']} mode, gait: {gait['source']} (period {gait['period']:.3f} s, "
+        f"<h2 style='margin:0.2em 0'>{escape(title)}</h2><p style='margin:0.2em 0'>"
+        f"{gait['load_mode']} mode, gait: {escape(str(gait['source']))} (period "
+        f"{gait['period']:.3f} s, "
         f"{gait['samples']} samples, toe-off {100 * gait['toe_off_fraction']:.1f} %: the "
         f"dotted line). The design's geometry and stroke trajectory are fixed; the spring and "
         f"the drive are yours. Every number is exact, computed in this page by the laws of "
         f"ankleopt's engine (the spring's share of the force, the motor law, the ratings and "
         f"the two-node thermal model): they equal <code>ankleopt simulate --design</code> "
         f"of the downloaded file to round-off."
-        + (f" The design's other springs ({', '.join(fixed)}) stay as they are." if fixed
-           else "") + "</p>"))
+        + (f" The design's other springs ({escape(', '.join(fixed))}) stay as they are."
+           if fixed else "") + "</p>"))
     controls = column(widgets["pair"], widgets["mode"], widgets["stiffness"],
                       widgets["length_spec"], widgets["free_length"], widgets["preload"],
                       widgets["a_x"], widgets["a_y"], widgets["b_x"], widgets["b_y"],
