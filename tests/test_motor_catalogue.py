@@ -7,6 +7,7 @@ import io
 from dataclasses import replace
 from importlib import resources
 
+import numpy as np
 import pytest
 
 from ankleopt.design_file import design_from_dict, design_to_dict
@@ -138,3 +139,30 @@ def test_a_catalogue_motor_round_trips_through_the_design_file():
     back = design_from_dict(design_to_dict(design))
     assert back.drive == design.drive
     assert replace(back.drive.motor) == motor
+
+
+def test_ec45_flat_thermal_order_barely_matters():
+    """The EC 45 flat rows' two thermal resistances may be swapped in the source: the
+    stride-periodic steady state depends on their sum, so swapping them (time constants kept)
+    moves the peak winding temperature rise by well under 0.5 % (data/README.md)."""
+    from dataclasses import replace
+
+    from ankleopt.drive.catalogue import load_motor_catalogue
+    from ankleopt.drive.thermal import periodic_thermal_response
+
+    motor = load_motor_catalogue()["maxon EC 45 flat 70W 36V"]
+    r_wh, r_ha = (motor.thermal_resistance_winding_housing,
+                  motor.thermal_resistance_housing_ambient)
+    swapped = replace(motor, thermal_resistance_winding_housing=r_ha,
+                      thermal_resistance_housing_ambient=r_wh,
+                      winding_thermal_capacitance=motor.winding_thermal_capacitance * r_wh / r_ha,
+                      housing_thermal_capacitance=motor.housing_thermal_capacitance * r_ha / r_wh)
+    period = 1.234
+    phase = np.linspace(0.0, 1.0, 1000, endpoint=False)
+    current = 2.5 * np.sin(2 * np.pi * phase) ** 2 + 0.5  # a stride-periodic load [A]
+    rises = [periodic_thermal_response(m, current, period).peak_winding_temperature - 25.0
+             for m in (motor, swapped)]
+    assert rises[0] > 5.0  # a real load, not a trivial case
+    change = abs(rises[1] - rises[0]) / rises[0]
+    assert change < 0.005
+    print(f"swap changes the peak winding rise by {100 * change:.2f} %")
