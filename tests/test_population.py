@@ -188,6 +188,9 @@ def test_command_end_to_end(tmp_path: Path) -> None:
     assert worst["cycle"] == max(energies, key=energies.__getitem__)
     assert summary["load_errors"] == [] and summary["simulation_errors"] == []
     assert worst["cycle"] in (out / "report.html").read_text()
+    # the report links its explorer, opened at the design
+    assert (out / "explorer.html").stat().st_size > 100_000
+    assert "href='explorer.html'" in (out / "report.html").read_text()
 
 
 def test_command_with_one_bad_trial_exits_4_and_names_it(tmp_path: Path) -> None:

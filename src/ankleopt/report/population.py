@@ -21,6 +21,7 @@ from ankleopt.population import (
     population_summary,
 )
 from ankleopt.report import html
+from ankleopt.report.explorer import explorer_link, write_explorer
 from ankleopt.report.plots import population as plots
 from ankleopt.report.plots.common import save_figure
 
@@ -53,8 +54,9 @@ def _number(value: Any, digits: int = 1) -> str:
 def write_population(result: PopulationResult, out_dir: str | Path, *, command: str = ""
                      ) -> tuple[list[Path], dict[str, Any]]:
     """Write ``population.csv``, ``population_distributions``, ``population_margins`` and
-    (when the speeds are known) ``population_speed`` as PNG and SVG, ``summary.json`` and
-    ``report.html``; return the paths and the summary."""
+    (when the speeds are known) ``population_speed`` as PNG and SVG, ``summary.json``,
+    ``explorer.html`` (at the design, linked from the report) and ``report.html``; return the
+    paths and the summary."""
     out_dir = Path(out_dir)
     summary = population_summary(result, command=command)
     paths = [write_text(out_dir / "population.csv", table_csv(result))]
@@ -69,7 +71,12 @@ def write_population(result: PopulationResult, out_dir: str | Path, *, command: 
         pngs[stem] = saved[0]
         paths += saved
     paths.append(write_json(out_dir / "summary.json", summary))
-    paths.append(write_text(out_dir / "report.html", _report(result, summary, pngs)))
+    explorer = write_explorer(out_dir, result.design,
+                              title="ankleopt explorer: the population's design")
+    paths.append(explorer)
+    link = explorer_link(explorer, "the population's design, on the design's own gait cycle "
+                                   "(the page holds one cycle)")
+    paths.append(write_text(out_dir / "report.html", _report(result, summary, pngs, link)))
     return paths, summary
 
 
@@ -95,9 +102,10 @@ def _cycle_table(result: PopulationResult) -> str:
     return "<h2>Every cycle</h2>" + html.table(header, rows)
 
 
-def _report(result: PopulationResult, summary: dict[str, Any], pngs: dict[str, Path]) -> str:
+def _report(result: PopulationResult, summary: dict[str, Any], pngs: dict[str, Path],
+            explorer: str = "") -> str:
     s = summary
-    sections = [f"<h1>Population: {html.esc(s['trial_set'])}</h1>",
+    sections = [f"<h1>Population: {html.esc(s['trial_set'])}</h1>", explorer,
                 f"<p>{html.esc(s['description'])}</p>" if s["description"] else "",
                 f"<p>{len(s['cycles'])} cycle(s), {s['load_mode']} mode, cases: "
                 f"{html.esc(', '.join(result.cases))} (springs: "
