@@ -154,9 +154,13 @@ def test_ctrl_c_during_optimize_then_resume_is_identical(tmp_path):
         out = tmp_path / f"cut{delay}"
         cut = _ankleopt([*args, "--out", out.name], tmp_path, interrupt_after=delay)
         if cut.returncode == 130:
-            assert "--resume" in cut.stderr and "Traceback" not in cut.stderr
+            assert "Traceback" not in cut.stderr
             assert not out.exists()  # nothing half-written where the results go
-            assert partial_folder(out).is_dir()  # kept for --resume (checkpoints, if any)
+            if "nothing was written" in cut.stderr:  # cut before the first checkpoint (a
+                assert not partial_folder(out).exists()  # slow start): nothing to resume
+            else:
+                assert "--resume" in cut.stderr
+                assert partial_folder(out).is_dir()  # kept for --resume (checkpoints)
         resumed = _ankleopt([*args, "--resume", "--out", out.name], tmp_path)
         assert resumed.returncode == 0, resumed.stderr
         assert _comparable(out) == reference
