@@ -61,6 +61,14 @@ class MotorRun:
     no_spring_violations: tuple[str, ...] = ()
 
     @property
+    def at_bounds(self) -> list[str]:
+        """The optimum's variables within 1 % of their range of a bound (the bound, not the
+        physics, may limit it: widen it to search on)."""
+        from ankleopt.optimize.runner import at_bounds
+
+        return at_bounds(self.problem, np.asarray(self.result.x, dtype=float))
+
+    @property
     def no_spring_feasible(self) -> bool:
         return self.no_spring is not None and not self.no_spring_violations
 

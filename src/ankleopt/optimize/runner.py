@@ -28,7 +28,12 @@ from ankleopt.optimize.problem import (
     SpringSlot,
     default_cycles,
 )
-from ankleopt.optimize.search import OptimizationResult, optimize_pareto, optimize_single
+from ankleopt.optimize.search import (
+    OptimizationResult,
+    SearchProblem,
+    optimize_pareto,
+    optimize_single,
+)
 from ankleopt.simulation import Design, SimulationResult, simulate
 from ankleopt.springs import Spring, SpringMode, parse_pair
 
@@ -255,7 +260,7 @@ def with_optimum(front: OptimizationResult, optimum: OptimizationResult
                    feasible=np.append(feasible[keep], True)[order])
 
 
-def at_bounds(problem: SpringProblem, x: NDArray[np.float64], tolerance: float = 0.01
+def at_bounds(problem: SearchProblem, x: NDArray[np.float64], tolerance: float = 0.01
               ) -> list[str]:
     """The variables of ``x`` within ``tolerance`` of their range's width of a bound, e.g.
     ``spring1_3-4_stiffness at its upper bound 2e+05``: an optimum there is limited by the

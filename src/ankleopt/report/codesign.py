@@ -74,6 +74,7 @@ def _row(run: MotorRun) -> dict[str, Any]:
             "variables": dict(zip(run.problem.variable_names(), map(float, run.result.x),
                                   strict=True)),
             "search_value": float(run.result.values[0]),
+            "at_bounds": run.at_bounds,
             **{key: summary[key] for key in COLUMNS},
             "motor_limits_exceeded": summary["motor_limits_exceeded"],
             "warnings": summary["warnings"], "no_spring": _no_spring(run)}
@@ -113,6 +114,9 @@ def codesign_text(result: CoDesign) -> str:
              f"{objective.unit} ({100 * (1 - value / reference):.1f} % below the base design's "
              f"{reference:.4g} {objective.unit}); within every rating: "
              + ("yes" if best.feasible else "NO, exceeds " + "; ".join(best.violations))]
+    if best.at_bounds:
+        lines.append("note: the best design is on a bound of its variables (widen the bound to "
+                     "search on): " + "; ".join(best.at_bounds))
     benefit = spring_benefit(result)
     if benefit is not None:
         lines.append(f"the spring buys {benefit['energy_reduction_pct']:.1f} % of the energy "
@@ -191,7 +195,10 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
         f"{best.value(result.objective):.4g} {objective.unit}, "
         f"{summary['best']['improvement_over_reference_pct']:.1f} % below the base design. "
         + ("Within every rating." if best.feasible else
-           "<b>Exceeds: " + html.esc("; ".join(best.violations)) + "</b>") + "</p></div>",
+           "<b>Exceeds: " + html.esc("; ".join(best.violations)) + "</b>")
+        + ("" if not best.at_bounds else " <b>On a bound</b> (the bound, not the physics, may "
+           "limit it; widen it to search on): " + html.esc("; ".join(best.at_bounds)) + ".")
+        + "</p></div>",
         explorer_link(explorer, "the co-designed prosthesis (its trajectory fixed)"),
         html.table(headings, rows),
         *_fair_baseline_sections(result, summary),

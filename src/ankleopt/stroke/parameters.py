@@ -103,9 +103,10 @@ class TrajectoryParameter:
 _DEG = math.pi / 180.0
 #: Harmonics of the stride the tracking profile can add to the data's ankle angle.
 HARMONICS = 3
-#: Default optimiser bound of each harmonic amplitude [deg] (an assumption: about the default
-#: 5 deg ankle band, so that one harmonic alone can use the whole band).
-HARMONIC_BOUND_DEG = 6.0
+#: Default optimiser bound of each harmonic amplitude [deg] (an assumption: twice the default
+#: 5 deg ankle band, so that the band, not this bound, limits the reshaping; at 6 deg the
+#: co-design's optima sat on it).
+HARMONIC_BOUND_DEG = 10.0
 HARMONIC_BOUND = HARMONIC_BOUND_DEG * _DEG
 _SEED, _TRACK, _BOTH = ("seed",), ("track",), ("seed", "track")
 
@@ -154,7 +155,7 @@ TRAJECTORY_PARAMETERS: tuple[TrajectoryParameter, ...] = (
                           (-HARMONIC_BOUND, HARMONIC_BOUND),
                           f"track: {kind}ine amplitude of harmonic {k} of the stride added to "
                           f"the data's ankle angle [rad]; bounds +-{HARMONIC_BOUND_DEG:g} deg, "
-                          f"about the default ankle band")
+                          f"twice the default ankle band")
       for k in range(1, HARMONICS + 1) for kind in ("cos", "sin")),
 )
 
