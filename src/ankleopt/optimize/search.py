@@ -6,6 +6,7 @@ and resume exactly, from any generation and from a finished run.
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -110,7 +111,8 @@ def optimize_single(problem: SearchProblem, objective: str = "energy", *, seed: 
                     generations: int = 60, population: int = 12, tolerance: float = 1e-7,
                     checkpoint: str | Path | None = None, resume: bool = False,
                     progress: Callable[[int, float], None] | None = None,
-                    stop_after: int | None = None) -> OptimizationResult:
+                    stop_after: int | None = None, x0: Array | None = None
+                    ) -> OptimizationResult:
     """Minimise one objective with scipy's differential evolution (vectorised, seeded).
 
     Constraints enter as a penalty ``1e3 * |objective of no spring| * sum(max(g, 0))`` on the
@@ -136,6 +138,9 @@ def optimize_single(problem: SearchProblem, objective: str = "energy", *, seed: 
         Called with (generation, best value) after every generation.
     stop_after
         Stop after this many generations in this call (simulates an interruption; tests).
+    x0
+        A design vector (d,) put into the initial population (scipy's ``x0``: it replaces its
+        first member), e.g. a known optimum the search must then do at least as well as.
     """
     # The solver class rather than differential_evolution(): resuming exactly needs state
     # the callback does not see (the index array its mutation shuffles in place).
@@ -144,6 +149,9 @@ def optimize_single(problem: SearchProblem, objective: str = "energy", *, seed: 
     if objective not in OBJECTIVES:
         raise OptimizationError(f"objective {objective!r} is not one of {sorted(OBJECTIVES)}")
     fingerprint = problem.fingerprint() + f"-{objective}-{seed}-{population}-{tolerance}"
+    if x0 is not None:
+        x0 = np.asarray(x0, dtype=float)
+        fingerprint += "-x0-" + hashlib.sha256(x0.tobytes()).hexdigest()[:16]
     rng = np.random.default_rng(seed)
     init: Any = "latinhypercube"
     done, history, evaluations = 0, [], 0
@@ -187,7 +195,8 @@ def optimize_single(problem: SearchProblem, objective: str = "energy", *, seed: 
     with DifferentialEvolutionSolver(counted, problem.bounds, rng=rng,
                                      maxiter=generations - done, popsize=population,
                                      tol=tolerance, init=init, polish=False, vectorized=True,
-                                     updating="deferred", callback=callback) as solver:
+                                     updating="deferred", callback=callback,
+                                     x0=None if resume else x0) as solver:
         if resume:  # the exact state, not a re-evaluated copy of the population
             solver.population = np.array(saved["unit_population"])
             solver.population_energies = np.array(saved["energies"])

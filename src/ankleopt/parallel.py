@@ -1,0 +1,257 @@
+"""Independent tasks, in this process or on Dask distributed: :class:`TaskPool`, :func:`map_tasks`.
+
+Generic: it knows nothing of the physics. A *task* is ``fn(shared, item)``: ``shared`` is
+read-only data every task needs (sent to each worker once, :meth:`TaskPool.share`), ``item``
+what this task computes on (small). Results come back **in the order of the items**, whatever
+the order the tasks finish in, so a reduction over them is the same, bit for bit, as a serial
+run's: the same function runs on the same inputs, only elsewhere.
+
+Schedulers (``scheduler=``):
+
+``"serial"``
+    No Dask: the tasks run one after the other in this process (small runs; the reference).
+``"local"``
+    An embedded :class:`distributed.LocalCluster` of worker *processes* (one thread each, as
+    many as cores unless ``workers`` says otherwise, one thread each for numba and BLAS too:
+    :data:`WORKER_ENVIRONMENT`; no dashboard, quiet logs), started when
+    the pool opens and closed when it closes: nothing to set up.
+ADDRESS (e.g. ``"tcp://10.0.0.5:8786"``)
+    An existing cluster's scheduler (``dask scheduler`` + ``dask worker``, or a
+    ``dask_jobqueue.SLURMCluster``'s ``scheduler_address``); the pool connects a client and
+    leaves the cluster running when it closes.
+
+A task that raises is retried ``retries`` times; a worker process that dies mid-task (killed,
+out of memory) is replaced by its nanny and its tasks are run again elsewhere (the scheduler's
+``distributed.scheduler.allowed-failures``, default 3), so it costs a retry, not the run. The
+shared data survive as long as one worker holding them does (they are broadcast to all).
+
+Ctrl-C: the workers of an embedded cluster are started with SIGINT ignored, so the
+interrupt reaches only this process; the pool then closes the cluster and re-raises
+:class:`KeyboardInterrupt` (the CLI turns it into exit code 130).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import threading
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Any, Generic, TypeVar
+
+from ankleopt.errors import AnkleoptError
+
+S = TypeVar("S")
+T = TypeVar("T")
+R = TypeVar("R")
+
+#: The schedulers by name; anything else is a scheduler address.
+NAMED_SCHEDULERS = ("serial", "local")
+#: One core per worker process: numba's, OpenMP's and BLAS's threads (the kernel is
+#: parallel over designs within a process; across workers the tasks are the parallelism).
+WORKER_ENVIRONMENT = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+                      "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+#: Retries of a task that raised (a dead worker's tasks are rerun by the scheduler as well).
+DEFAULT_RETRIES = 2
+
+
+class SchedulerError(AnkleoptError):
+    """A scheduler that cannot be used: a bad name or address, a cluster that does not start."""
+
+
+@dataclass(frozen=True)
+class Shared(Generic[S]):
+    """Read-only data shared by every task: the value itself (serial) or its Dask future,
+    valid while the pool stays open (``session``: which opening of the pool made it)."""
+
+    value: Any
+    session: int = 0
+
+
+def check_scheduler(scheduler: str | None) -> str:
+    """The scheduler's canonical form (``None`` is ``"local"``), or a :class:`SchedulerError`
+    naming the value and what is accepted."""
+    if scheduler is None:
+        return "local"
+    text = str(scheduler).strip()
+    if text in NAMED_SCHEDULERS:
+        return text
+    if "://" in text or (":" in text and text.rsplit(":", 1)[1].isdigit()):
+        return text
+    raise SchedulerError(f"scheduler {scheduler!r} is not 'serial', 'local' or a scheduler "
+                         f"address such as tcp://HOST:8786")
+
+
+def _check_workers(workers: int | None) -> int | None:
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise SchedulerError(f"workers = {workers!r} must be an integer >= 1")
+    return workers
+
+
+@contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored while worker processes are spawned (they inherit it), main thread only."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+class TaskPool:
+    """Where tasks run: in this process, an embedded cluster, or an existing one.
+
+    Open it once for a whole optimisation (``with TaskPool("local") as pool: ...``): the
+    cluster starts once and every generation's tasks run on it; :meth:`share` the read-only
+    data once and pass the handle to every :meth:`map`.
+
+    Parameters
+    ----------
+    scheduler : {"serial", "local"} or str, optional
+        See the module's docstring; ``None`` is ``"local"``.
+    workers : int, optional
+        Worker processes of an embedded cluster (default: the cores of this machine).
+    retries : int
+        Times a task that raised is retried before the error is raised here.
+    timeout : float
+        How long to try reaching a scheduler at an address [s].
+    """
+
+    def __init__(self, scheduler: str | None = "local", *, workers: int | None = None,
+                 retries: int = DEFAULT_RETRIES, timeout: float = 30.0) -> None:
+        self.scheduler = check_scheduler(scheduler)
+        self.workers = _check_workers(workers)
+        if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+            raise SchedulerError(f"retries = {retries!r} must be an integer >= 0")
+        self.retries = retries
+        self.timeout = float(timeout)
+        self._cluster: Any = None
+        self._client: Any = None
+        self._open = False
+        self.session = 0
+
+    # -- lifetime -----------------------------------------------------------------------------
+    @property
+    def is_serial(self) -> bool:
+        return self.scheduler == "serial"
+
+    @property
+    def client(self) -> Any:
+        """The :class:`distributed.Client` (``None`` on the serial path)."""
+        return self._client
+
+    @property
+    def worker_count(self) -> int:
+        """Workers the tasks are spread over (1 on the serial path)."""
+        if self._client is None:
+            return 1
+        return max(1, len(self._client.scheduler_info()["workers"]))
+
+    def open(self) -> TaskPool:
+        """Start (or connect to) the cluster; a no-op on the serial path or when open."""
+        if self._open:
+            return self
+        self._open = True
+        self.session += 1
+        if self.is_serial:
+            return self
+        from distributed import Client, LocalCluster
+
+        try:
+            if self.scheduler == "local":
+                with _sigint_ignored():
+                    self._cluster = LocalCluster(
+                        n_workers=self.workers or os.cpu_count() or 1, threads_per_worker=1,
+                        processes=True, dashboard_address=None, silence_logs=logging.ERROR,
+                        env=dict(WORKER_ENVIRONMENT))
+                self._client = Client(self._cluster)
+            else:
+                self._client = Client(self.scheduler, timeout=self.timeout)
+        except KeyboardInterrupt:
+            self.close()
+            raise
+        except (OSError, TimeoutError, RuntimeError, ValueError) as exc:
+            self.close()
+            raise SchedulerError(f"scheduler {self.scheduler!r}: could not start or reach "
+                                 f"the cluster: {exc}") from None
+        return self
+
+    def close(self) -> None:
+        """Close the client and an embedded cluster (an external cluster keeps running)."""
+        client, cluster = self._client, self._cluster
+        self._client = self._cluster = None
+        self._open = False
+        try:
+            if client is not None:
+                client.close()
+        finally:
+            if cluster is not None:
+                cluster.close()
+
+    def __enter__(self) -> TaskPool:
+        return self.open()
+
+    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
+                 traceback: TracebackType | None) -> None:
+        self.close()
+
+    # -- data and tasks -----------------------------------------------------------------------
+    def share(self, value: S) -> Shared[S]:
+        """Send read-only ``value`` to every worker once; the handle goes to :meth:`map`."""
+        self.open()
+        if self._client is None:
+            return Shared(value, self.session)
+        [future] = self._client.scatter([value], broadcast=True, hash=False)
+        return Shared(future, self.session)
+
+    def map(self, fn: Callable[[S, T], R], items: Iterable[T],
+            shared: Shared[S] | None = None) -> list[R]:
+        """``[fn(shared, item) for item in items]``, on the pool; results in the items' order.
+
+        ``fn`` must be importable by the workers (a module-level function). Without
+        ``shared``, ``fn`` gets ``None`` as its first argument.
+        """
+        self.open()
+        items = list(items)
+        if shared is not None and shared.session != self.session:
+            raise SchedulerError("shared data of a pool since closed: share them again")
+        data = None if shared is None else shared.value
+        if self._client is None:
+            return [fn(data, item) for item in items]
+        futures = [self._client.submit(fn, data, item, pure=False, retries=self.retries)
+                   for item in items]
+        try:
+            return list(self._client.gather(futures))
+        finally:
+            for future in futures:
+                future.release()
+
+
+def map_tasks(fn: Callable[[S, T], R], items: Sequence[T], *, scheduler: str | None = "local",
+              workers: int | None = None, shared: S | None = None,
+              retries: int = DEFAULT_RETRIES) -> list[R]:
+    """Run ``fn(shared, item)`` for every item on a pool opened for this call only.
+
+    See :class:`TaskPool` for the arguments; to run many maps on one cluster (an
+    optimisation's generations), open a :class:`TaskPool` once instead.
+    """
+    with TaskPool(scheduler, workers=workers, retries=retries) as pool:
+        return pool.map(fn, items, None if shared is None else pool.share(shared))
+
+
+def chunks(count: int, size: int) -> list[slice]:
+    """``count`` items in consecutive slices of at most ``size`` (>= 1)."""
+    size = max(1, int(size))
+    return [slice(start, min(start + size, count)) for start in range(0, count, size)]
+
+
+__all__ = ["DEFAULT_RETRIES", "NAMED_SCHEDULERS", "WORKER_ENVIRONMENT", "SchedulerError",
+           "Shared", "TaskPool", "check_scheduler", "chunks", "map_tasks"]
