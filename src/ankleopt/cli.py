@@ -392,8 +392,25 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
 @click.option("--robust", type=click.Choice(["both-sides", "cadence"]), default=None,
               help="Optimise over several cycles: the right and left cycles of the trial, or "
                    "the cycle at 0.9x, 1x and 1.1x its period.")
-@click.option("--aggregate", type=click.Choice(["mean", "worst"]), default="mean",
-              show_default=True, help="Over the robust cycles: mean or worst case.")
+@click.option("--aggregate", type=click.Choice(["mean", "worst", "cvar"]), default="mean",
+              show_default=True, help="Over the robust cycles or the --trials: mean, worst "
+                                      "case, or cvar (the mean of the worst --cvar-alpha "
+                                      "share; with --trials only).")
+@click.option("--trials", "trials_source", metavar="SOURCE",
+              help="Robust design over a trial set (a manifest, folder or glob; 'bundled': the "
+                   "bundled trial's right and left cycles at 0.9x, 1x, 1.1x their period): "
+                   "the objective aggregated by --aggregate, every limit met on every cycle, "
+                   "compared with the optimum on the first cycle alone.")
+@click.option("--cvar-alpha", default=0.2, show_default=True,
+              type=click.FloatRange(0.0, 1.0, min_open=True),
+              help="With --aggregate cvar: the share of the worst cycles averaged.")
+@click.option("--scheduler", default="local", show_default=True,
+              metavar="local|serial|ADDRESS",
+              help="With --trials: where the evaluations run: an embedded Dask LocalCluster, "
+                   "this process only, or an existing Dask scheduler's address "
+                   "(tcp://HOST:8786).")
+@click.option("--workers", type=click.IntRange(1, 4096), default=None,
+              help="With --scheduler local: worker processes (default: the cores).")
 @click.option("--stiffness-max", default=2.0e5, show_default=True, metavar="N_PER_M",
               type=click.FloatRange(0.0, 1e8, min_open=True),
               help="Upper bound of the stiffness [N/m].")
@@ -433,7 +450,8 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
 @OUT_OPTION
 def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_list: str,
              mode: str, two_springs: bool, robust: str | None, aggregate: str,
-             stiffness_max: float, free_length_mm: str, half_width_mm: float, rms_limit: bool,
+             trials_source: str | None, cvar_alpha: float, scheduler: str,
+             workers: int | None, stiffness_max: float, free_length_mm: str, half_width_mm: float, rms_limit: bool,
              seed: int, generations: int, population: int, vary_list: str | None,
              ankle_band_deg: float, work_fraction: float, motors_source: str | None,
              resume: bool, quiet: bool, out_dir: Path) -> None:
@@ -467,6 +485,19 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
                                  f"{free_length_mm!r}")
     if two_springs and len(pairs) < 2:
         _fail(click.BadParameter("--two-springs needs two pairs, e.g. --pairs 3-4,2-3"))
+    if trials_source is not None:
+        from ankleopt.cli_robust import robust_command
+
+        robust_command(design_file=design_file, trials=trials_source, aggregate=aggregate,
+                       cvar_alpha=cvar_alpha, scheduler=scheduler, workers=workers,
+                       robust=robust, objective=objective, vary=vary_list, pairs=pairs,
+                       mode=mode, two_springs=two_springs, stiffness_max=stiffness_max,
+                       free_length=(low, high), half_width=half_width_mm / 1000.0,
+                       rms_limit=rms_limit, seed=seed, generations=generations,
+                       population=population, motors_source=motors_source,
+                       task=(ankle_band_deg, work_fraction), resume=resume, quiet=quiet,
+                       out_dir=out_dir)
+        return
     if vary_list is not None:
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,

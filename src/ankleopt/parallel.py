@@ -212,7 +212,7 @@ class TaskPool:
         [future] = self._client.scatter([value], broadcast=True, hash=False)
         return Shared(future, self.session)
 
-    def map(self, fn: Callable[[S, T], R], items: Iterable[T],
+    def map(self, fn: Callable[[Any, T], R], items: Iterable[T],
             shared: Shared[S] | None = None) -> list[R]:
         """``[fn(shared, item) for item in items]``, on the pool; results in the items' order.
 

@@ -115,7 +115,7 @@ def bundled_trial_cycles(design: Design | None = None) -> TrialCycles:
     labels, gaits = [], []
     for side in ("right", "left"):
         gait = replace(design.gait, side=side).load()
-        for factor in (0.9, 1.0, 1.1):
+        for factor in (1.0, 0.9, 1.1):  # the recorded cycle first: the single-trial one
             labels.append(f"{side}, period x{factor:g}")
             gaits.append(gait if factor == 1.0 else gait.scaled(period=gait.period * factor))
     return TrialCycles(labels=tuple(labels), gaits=tuple(gaits), source="bundled")
