@@ -451,7 +451,8 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
 def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_list: str,
              mode: str, two_springs: bool, robust: str | None, aggregate: str,
              trials_source: str | None, cvar_alpha: float, scheduler: str,
-             workers: int | None, stiffness_max: float, free_length_mm: str, half_width_mm: float, rms_limit: bool,
+             workers: int | None, stiffness_max: float, free_length_mm: str,
+             half_width_mm: float, rms_limit: bool,
              seed: int, generations: int, population: int, vary_list: str | None,
              ankle_band_deg: float, work_fraction: float, motors_source: str | None,
              resume: bool, quiet: bool, out_dir: Path) -> None:

@@ -78,7 +78,7 @@ def robust_command(*, design_file: Path | None, trials: str, aggregate: str,
             common: dict[str, Any] = {"trials": cycles, "robust": settings, "resume": resume,
                                       "checkpoint_dir": folder / "checkpoints",
                                       "progress": tick}
-            if spring_settings is not None:
+            if spring_settings is not None or vary is None:
                 result = robust_springs(design, spring_settings, **common)
             else:
                 result = robust_codesign(design, _codesign_settings(
