@@ -119,3 +119,42 @@ def numba_threads(shared: None, item: int) -> str:
 
 def test_workers_use_one_core_each(cluster: TaskPool) -> None:
     assert set(cluster.map(numba_threads, range(4))) == {"1"}
+
+
+INTERRUPTED_RUN = """
+import sys, time
+from ankleopt.parallel import TaskPool
+
+def slow(shared, item):
+    time.sleep(30)
+    return item
+
+if __name__ == "__main__":
+    try:
+        with TaskPool("local", workers=2) as pool:
+            print("ready", flush=True)
+            pool.map(slow, range(4))
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(130)
+"""
+
+
+def test_ctrl_c_to_the_whole_process_group_closes_the_cluster_cleanly(tmp_path: Path) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "run.py"
+    script.write_text(INTERRUPTED_RUN)
+    process = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+    assert process.stdout is not None
+    assert process.stdout.readline().strip() == "ready"
+    time.sleep(1.0)  # the tasks are running in the workers
+    os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: every process of the group
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert out.strip() == "interrupted"
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err

@@ -25,9 +25,11 @@ out of memory) is replaced by its nanny and its tasks are run again elsewhere (t
 ``distributed.scheduler.allowed-failures``, default 3), so it costs a retry, not the run. The
 shared data survive as long as one worker holding them does (they are broadcast to all).
 
-Ctrl-C: the workers of an embedded cluster are started with SIGINT ignored, so the
-interrupt reaches only this process; the pool then closes the cluster and re-raises
-:class:`KeyboardInterrupt` (the CLI turns it into exit code 130).
+Ctrl-C: the workers of an embedded cluster are started with SIGINT blocked, so the
+interrupt reaches only this process (also one sent to the whole process group, as a terminal
+does); the pool then closes the cluster and re-raises :class:`KeyboardInterrupt` (the CLI
+turns it into exit code 130). An interrupt while the cluster starts is kept and raised as soon
+as it has started.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ import logging
 import os
 import signal
 import threading
+import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -94,16 +97,36 @@ def _check_workers(workers: int | None) -> int | None:
 
 
 @contextmanager
-def _sigint_ignored() -> Iterator[None]:
-    """SIGINT ignored while worker processes are spawned (they inherit it), main thread only."""
-    if threading.current_thread() is not threading.main_thread():
+def _sigint_deferred() -> Iterator[None]:
+    """While an embedded cluster starts: SIGINT ignored, so the worker processes spawned
+    meanwhile inherit the ignored signal (an interrupt reaches this process only), and
+    blocked in this thread (and the threads it starts), so that an interrupt meanwhile is
+    kept pending and raised here once the handler is back, not lost."""
+    if (threading.current_thread() is not threading.main_thread()
+            or not hasattr(signal, "pthread_sigmask")):
         yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        signal.signal(signal.SIGINT, handler)
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+
+
+def _ignore_interrupts_plugin() -> Any:
+    """A worker plugin that ignores SIGINT in every worker, also one its nanny restarts."""
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class IgnoreInterrupts(WorkerPlugin):
+        name = "ankleopt-ignore-sigint"
+
+        def setup(self, worker: Any) -> None:
+            if threading.current_thread() is threading.main_thread():
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    return IgnoreInterrupts()
 
 
 class TaskPool:
@@ -167,12 +190,13 @@ class TaskPool:
 
         try:
             if self.scheduler == "local":
-                with _sigint_ignored():
+                with _sigint_deferred():
                     self._cluster = LocalCluster(
                         n_workers=self.workers or os.cpu_count() or 1, threads_per_worker=1,
                         processes=True, dashboard_address=None, silence_logs=logging.ERROR,
                         env=dict(WORKER_ENVIRONMENT))
-                self._client = Client(self._cluster)
+                    self._client = Client(self._cluster)
+                    self._client.register_plugin(_ignore_interrupts_plugin())
             else:
                 self._client = Client(self.scheduler, timeout=self.timeout)
         except KeyboardInterrupt:
@@ -229,10 +253,24 @@ class TaskPool:
         futures = [self._client.submit(fn, data, item, pure=False, retries=self.retries)
                    for item in items]
         try:
+            _wait_here(futures)
             return list(self._client.gather(futures))
         finally:
             for future in futures:
                 future.release()
+
+
+def _wait_here(futures: Sequence[Any]) -> None:
+    """Wait for every future by polling from this thread (from 0.5 ms to 20 ms apart): an
+    interrupt then arrives here, not inside a wait running on the client's event loop (which
+    would be left behind and logged as an exception nobody retrieved)."""
+    pause = 0.0005
+    pending = list(futures)
+    while pending:
+        pending = [f for f in pending if not f.done()]
+        if pending:
+            time.sleep(pause)
+            pause = min(2 * pause, 0.02)
 
 
 def map_tasks(fn: Callable[[S, T], R], items: Sequence[T], *, scheduler: str | None = "local",

@@ -18,7 +18,6 @@ TaskPool` opened for the whole run (serial, an embedded LocalCluster, or a clust
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -38,6 +37,7 @@ from ankleopt.optimize.runner import OptimizeSettings
 from ankleopt.optimize.search import OptimizationResult, SearchProblem, optimize_single
 from ankleopt.parallel import TaskPool, check_scheduler, chunks
 from ankleopt.simulation import Design, simulate
+from ankleopt.trials import load_trial_set
 
 Array = NDArray[np.float64]
 #: Progress callback: (phase label, generation, generations of the phase).
@@ -122,17 +122,12 @@ def bundled_trial_cycles(design: Design | None = None) -> TrialCycles:
 
 
 def load_trial_cycles(source: str | Path | None, design: Design | None = None) -> TrialCycles:
-    """The cycles of a trial set: ``"bundled"`` (:func:`bundled_trial_cycles`) or a manifest,
-    folder or glob read by :func:`ankleopt.trials.load_trial_set` (a bad trial is an error
-    string, the others are used)."""
+    """The cycles of a trial set: ``"bundled"`` (:func:`bundled_trial_cycles`), or a manifest,
+    folder, glob or bundled set read by :func:`ankleopt.trials.load_trial_set` (a trial that
+    cannot be used is an error string in :attr:`TrialCycles.errors`; the others are used)."""
     if source is None or str(source) == "bundled":
         return bundled_trial_cycles(design)
-    try:
-        trials_module = importlib.import_module("ankleopt.trials")
-    except ImportError:
-        raise OptimizationError(f"--trials {source}: trial sets (ankleopt.trials) are not in "
-                                f"this version; use --trials bundled") from None
-    trial_set = trials_module.load_trial_set(source)
+    trial_set = load_trial_set(source)
     cycles = tuple(trial_set.cycles)
     errors = tuple(str(e) for e in getattr(trial_set, "errors", ()))
     return TrialCycles(labels=tuple(c.label for c in cycles),
