@@ -258,3 +258,54 @@ def test_cli_bad_robust_options_are_one_line(tmp_path: Path, args: list[str],
     assert result.exit_code == 2, result.output
     assert message in result.output
     assert "Traceback" not in result.output
+
+
+def test_cli_manifest_with_one_bad_file_runs_the_others_and_names_it(tmp_path: Path) -> None:
+    from importlib.resources import files
+
+    data = Path(str(files("ankleopt") / "data" / "schwartz2008"))
+    manifest = tmp_path / "trials.toml"
+    manifest.write_text(
+        "schema_version = 1\n[defaults]\nside = \"right\"\n"
+        f"[[trials]]\nlabel = \"free\"\nfile = \"{(data / 'free.csv').as_posix()}\"\n"
+        f"[[trials]]\nlabel = \"broken\"\nfile = \"missing.csv\"\n"
+        f"[[trials]]\nlabel = \"fast\"\nfile = \"{(data / 'fast.csv').as_posix()}\"\n")
+    out = tmp_path / "robust"
+    result = CliRunner().invoke(main, ["optimize", "--trials", str(manifest), "--scheduler",
+                                       "serial", "--generations", "3", "--quiet", "--out",
+                                       str(out)])
+    assert result.exit_code == 4, result.output  # some trials failed, the others' results
+    summary = json.loads((out / "robust.json").read_text())
+    assert summary["trials"]["labels"] == ["free/right/cycle0", "fast/right/cycle0"]
+    [error] = summary["trials"]["errors"]
+    assert "broken" in error and "missing.csv" in error
+    assert "error (trial set):" in result.output and "broken" in result.output
+
+
+def _readme_robust_rows() -> list[list[str]]:
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = readme.split("<!-- robust-numbers:")[1].split("\n\n")[0]
+    return [[c.strip() for c in line.split("|")[1:-1]] for line in block.splitlines()
+            if line.startswith("| ") and not line.startswith("| --aggregate")]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("row", _readme_robust_rows(), ids=lambda r: r[0])
+def test_readme_robust_table(tmp_path: Path, row: list[str]) -> None:
+    """The README's robust-against-single table is what its command prints now (serial: the
+    same bits as the default LocalCluster, tested above)."""
+    how, robust, single, robust_worst, single_worst, robust_mean, single_mean, within = row
+    result = CliRunner().invoke(main, ["optimize", "--trials", "schwartz2008", "--aggregate",
+                                       how, "--scheduler", "serial", "--quiet", "--out",
+                                       str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    best = json.loads((tmp_path / "robust.json").read_text())["best"]
+    spread = best["spread_full_simulation"]
+    assert f"{best['robust_value']:.2f}" == robust
+    assert f"{best['single_trial_value_on_set']:.2f}" == single
+    assert f"{spread['robust']['max']:.2f}" == robust_worst
+    assert f"{spread['single']['max']:.2f}" == single_worst
+    assert f"{spread['robust']['mean']:.2f}" == robust_mean
+    assert f"{spread['single']['mean']:.2f}" == single_mean
+    counts = best["cycles_within_every_rating"]
+    assert within == f"{counts['robust']} and {counts['single']} of 5"

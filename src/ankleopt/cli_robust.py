@@ -3,7 +3,10 @@
 Kept beside :mod:`ankleopt.cli` (which parses the options and calls :func:`robust_command`):
 one library call (:func:`~ankleopt.optimize.robust_runner.robust_springs` or
 :func:`~ankleopt.optimize.robust_runner.robust_codesign`), one writer
-(:func:`ankleopt.report.robust.write_robust`), the exit codes of ``cli._execute``.
+(:func:`ankleopt.report.robust.write_robust`), the exit codes of ``cli._execute``: 0; 2 bad
+input (also no usable trial, a scheduler that cannot be reached); 3 the robust design
+violates a constrained limit on some cycle; 4 some trials could not be used (the others'
+results are written, each error named); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import click
 from ankleopt.cli import (
     EXIT_NO_FEASIBLE_DESIGN,
     EXIT_OK,
+    EXIT_SOME_TRIALS_FAILED,
     Outcome,
     _command_line,
     _design,
@@ -87,7 +91,8 @@ def robust_command(*, design_file: Path | None, trials: str, aggregate: str,
                     motors=_motors(vary, motors_source), seed=seed, generations=generations,
                     **common)
         paths = write_robust(result, folder, command=_command_line())
-        code = EXIT_OK if result.feasible else EXIT_NO_FEASIBLE_DESIGN
+        code = (EXIT_NO_FEASIBLE_DESIGN if not result.feasible
+                else EXIT_SOME_TRIALS_FAILED if result.trials.errors else EXIT_OK)
         return Outcome(robust_text(result), paths, exit_code=code, list_paths=False)
 
     _execute(out_dir, body, resumable=True, resume=resume)
