@@ -309,3 +309,10 @@ def test_readme_robust_table(tmp_path: Path, row: list[str]) -> None:
     assert f"{spread['single']['mean']:.2f}" == single_mean
     counts = best["cycles_within_every_rating"]
     assert within == f"{counts['robust']} and {counts['single']} of 5"
+
+
+def test_cli_dask_options_without_trials_are_refused(tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["optimize", "--workers", "2", "--out",
+                                       str(tmp_path / "x")])
+    assert result.exit_code == 2
+    assert "go with --trials" in result.output

@@ -499,6 +499,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
                        task=(ankle_band_deg, work_fraction), resume=resume, quiet=quiet,
                        out_dir=out_dir)
         return
+    if scheduler != "local" or workers is not None or cvar_alpha != 0.2:
+        _fail(click.BadParameter("--scheduler, --workers and --cvar-alpha go with --trials"))
     if vary_list is not None:
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,

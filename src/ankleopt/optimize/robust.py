@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from ankleopt.errors import OptimizationError
 from ankleopt.optimize.objectives import OBJECTIVES
-from ankleopt.optimize.problem import Evaluation
+from ankleopt.optimize.problem import Evaluation, SpringProblem
 from ankleopt.optimize.search import SearchProblem
 from ankleopt.parallel import Shared, TaskPool, chunks
 from ankleopt.simulation import Design
@@ -49,8 +49,9 @@ LOWER_IS_WORSE = ("spring_length", "ankle_work", "transmission_angle", "singular
 #: Design-cycle pairs per task of the spring fast path: ~1e5 designs x samples per ms on one
 #: core, so 2e4 pairs of a 1000-sample cycle are ~100 ms, enough to pay for a task's overhead.
 SPRING_TASK_SIZE = 20_000
-#: The co-design's candidates cost far more each (a full-chain solve, a drive law per design).
-CODESIGN_TASK_SIZE = 400
+#: The co-design's candidates cost far more each (a full-chain solve on its 250-sample grid
+#: and a drive law per design: ~0.3-0.7 ms per design and cycle on one core).
+CODESIGN_TASK_SIZE = 150
 
 
 def check_aggregate(how: str, alpha: float = 0.2) -> None:
@@ -141,7 +142,8 @@ class CycleSetProblem:
     pool : TaskPool, optional
         Where the tasks run (default: in this process, no Dask).
     task_size : int, optional
-        Design-cycle pairs per task (default from the problem's kind and grid).
+        Design-cycle pairs per task (default about 100 ms of work: :data:`SPRING_TASK_SIZE`
+        per 1000 samples for spring problems, :data:`CODESIGN_TASK_SIZE` for the co-design).
     """
 
     def __init__(self, problems: Sequence[SearchProblem], labels: Sequence[str], *,
@@ -164,10 +166,9 @@ class CycleSetProblem:
         self.aggregate = aggregate
         self.cvar_alpha = float(cvar_alpha)
         self.pool = pool
-        if task_size is None:
-            per_cycle = _samples(first)
-            kind = CODESIGN_TASK_SIZE if hasattr(first, "settings") else SPRING_TASK_SIZE
-            task_size = max(1, int(kind * 1000 / max(per_cycle, 1)))
+        if task_size is None:  # about 100 ms of work per task
+            task_size = (max(1, int(SPRING_TASK_SIZE * 1000 / max(_samples(first), 1)))
+                         if isinstance(first, SpringProblem) else CODESIGN_TASK_SIZE)
         self.task_size = int(task_size)
         self._shared: Shared[Any] | None = None
 
