@@ -316,3 +316,18 @@ def test_cli_dask_options_without_trials_are_refused(tmp_path: Path) -> None:
                                        str(tmp_path / "x")])
     assert result.exit_code == 2
     assert "go with --trials" in result.output
+
+
+def test_a_violation_names_its_worst_cycle_and_that_cycles_limit(
+        problems: list[SpringProblem], trials: TrialCycles) -> None:
+    problem = CycleSetProblem(problems, trials.labels, aggregate="mean")
+    x = random_designs(problems[0], 400, seed=11)
+    evaluation = problem.evaluate(x)
+    index = int(np.argmax(evaluation.constraints["spring_force"]))
+    assert evaluation.constraints["spring_force"][index] > 0  # some design is too stiff
+    per_cycle = [p.evaluate(x[index]).details["spring_force"][0] for p in problems]
+    worst = int(np.argmax(per_cycle))
+    [message] = [m for m in evaluation.violations(index, problem.design_limits)
+                 if m.startswith("peak |spring force|")]
+    assert f"{per_cycle[worst]:.4g} N" in message
+    assert message.endswith(f"(cycle {trials.labels[worst]})")

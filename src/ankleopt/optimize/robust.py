@@ -28,6 +28,7 @@ import hashlib
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -93,6 +94,30 @@ def aggregate(values: Array, how: str = "mean", alpha: float = 0.2) -> Array:
     ordered = -np.sort(-v, axis=-1)
     weights = np.clip(alpha * count - np.arange(count), 0.0, 1.0)
     return np.sum(ordered * weights, axis=-1) / np.sum(weights)
+
+
+@dataclass(frozen=True)
+class CycleSetEvaluation(Evaluation):
+    """An :class:`Evaluation` over cycles that knows, per constraint and design, the cycle
+    where it is worst: its violations name that cycle and that cycle's own limit (a limit
+    such as the net ankle work differs from cycle to cycle)."""
+
+    worst_cycle: dict[str, NDArray[np.intp]] = field(default_factory=dict)
+    labels: tuple[str, ...] = ()
+    cycle_limits: tuple[dict[str, float], ...] = ()
+
+    def violations(self, index: int, design_limits: dict[str, float]) -> list[str]:
+        out = []
+        for key in self.constraints:
+            if self.constraints[key][index] <= 0:
+                continue
+            j = int(self.worst_cycle[key][index])
+            limits = {**design_limits, **self.cycle_limits[j]}
+            single = Evaluation(objectives={}, per_cycle={},
+                                constraints={key: self.constraints[key][index:index + 1]},
+                                details={key: self.details[key][index:index + 1]})
+            out += [f"{text} (cycle {self.labels[j]})" for text in single.violations(0, limits)]
+        return out
 
 
 def _samples(problem: Any) -> int:
@@ -243,10 +268,11 @@ class CycleSetProblem:
         objectives = {name: aggregate(values, self.aggregate, self.cvar_alpha)
                       for name, values in per_cycle.items()}
         rows = np.arange(x.shape[0])
-        constraints, details = {}, {}
+        constraints, details, where = {}, {}, {}
         for key in cycles[0].constraints:
             stacked = np.column_stack([e.constraints[key] for e in cycles])
             worst = np.argmax(stacked, axis=1)
+            where[key] = worst
             constraints[key] = stacked[rows, worst]
             if key in cycles[0].details:
                 details[key] = np.column_stack([e.details[key] for e in cycles])[rows, worst]
@@ -255,9 +281,12 @@ class CycleSetProblem:
                 stacked = np.column_stack([e.details[key] for e in cycles])
                 details[key] = (stacked.min(axis=1) if key in LOWER_IS_WORSE
                                 else stacked.max(axis=1))
-        return Evaluation(objectives=objectives, per_cycle=per_cycle, constraints=constraints,
-                          details=details)
+        return CycleSetEvaluation(objectives=objectives, per_cycle=per_cycle,
+                                  constraints=constraints, details=details, worst_cycle=where,
+                                  labels=self.labels,
+                                  cycle_limits=tuple(p.design_limits for p in self.problems))
 
 
-__all__ = ["AGGREGATES", "CODESIGN_TASK_SIZE", "SPRING_TASK_SIZE", "CycleSetProblem",
+__all__ = ["AGGREGATES", "CODESIGN_TASK_SIZE", "SPRING_TASK_SIZE", "CycleSetEvaluation",
+           "CycleSetProblem",
            "aggregate", "check_aggregate", "evaluate_task", "plan_tasks"]

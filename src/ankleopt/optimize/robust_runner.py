@@ -192,6 +192,13 @@ class RobustCandidate:
         """The single-trial optimum's aggregate on the same cycles (same evaluation)."""
         return float(self.problem.evaluate(self.single.x).objectives[objective][0])
 
+    @property
+    def single_violations(self) -> list[str]:
+        """The limits the single-trial optimum misses on some cycle of the set (the search's
+        evaluation; empty: within every constrained limit on every cycle)."""
+        evaluation = self.problem.evaluate(self.single.x)
+        return evaluation.violations(0, self.problem.design_limits)
+
 
 @dataclass(frozen=True)
 class RobustOptimization:

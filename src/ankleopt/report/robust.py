@@ -49,6 +49,7 @@ def robust_summary(result: RobustOptimization, *, command: str = "") -> dict[str
         "candidates": [{"name": c.name, "robust_value": c.value,
                         "single_trial_value_on_set": c.single_aggregate(result.objective),
                         "single_trial_value_on_first_cycle": float(c.single.values[0]),
+                        "single_trial_violated_limits_on_set": c.single_violations,
                         "feasible": bool(c.robust.feasible),
                         "violated_limits": c.robust.violations,
                         "generations": c.robust.generations,
@@ -63,6 +64,7 @@ def robust_summary(result: RobustOptimization, *, command: str = "") -> dict[str
                  "violated_limits": best.robust.violations,
                  "robust_value": best.value,
                  "single_trial_value_on_set": best.single_aggregate(result.objective),
+                 "single_trial_violated_limits_on_set": best.single_violations,
                  "value_means": f"{s.described} of the search's evaluation",
                  "spread_full_simulation": result.spread(key),
                  "cycles_within_every_rating": {
@@ -90,7 +92,10 @@ def robust_text(result: RobustOptimization) -> str:
         f"{result.settings.described}; {result.workers} worker(s), "
         f"{result.settings.scheduler}): best {best.name}: robust {best.value:.4g} {unit} "
         f"against the single-trial optimum's {best.single_aggregate(result.objective):.4g} "
-        f"{unit} on the same cycles; full simulation, worst cycle "
+        f"{unit} on the same cycles"
+        + (f" (which it misses: {'; '.join(best.single_violations)})"
+           if best.single_violations else "")
+        + f"; full simulation, worst cycle "
         f"{spread['robust']['max']:.4g} against {spread['single']['max']:.4g} {unit}, "
         f"within every rating on {result.robust_cycles.cycles_within_limits} against "
         f"{result.single_cycles.cycles_within_limits} of {len(result.trials.labels)} cycles; "
