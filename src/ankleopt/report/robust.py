@@ -123,7 +123,6 @@ def _report(result: RobustOptimization, summary: dict[str, Any], out_dir: Path,
             command: str) -> str:
     s = result.settings
     unit = OBJECTIVES[result.objective].unit
-    key = OBJECTIVES[result.objective].summary_key
     spread = summary["best"]["spread_full_simulation"]
     stats = [[name, *(f"{spread[side][k]:.4g}" for k in ("aggregate", "mean", "median", "min",
                                                           "max")),
@@ -155,7 +154,8 @@ def _report(result: RobustOptimization, summary: dict[str, Any], out_dir: Path,
         f"{result.best.value:.4g} {unit} against the single-trial optimum's "
         f"{summary['best']['single_trial_value_on_set']:.4g} {unit} ({html.esc(s.aggregate)}"
         f" over the cycles).</p></div>",
-        html.table([f"design ({key})", "aggregate", "mean", "median", "min", "max",
+        html.table([f"design: {OBJECTIVES[result.objective].description} [{unit}]",
+                    "aggregate", "mean", "median", "min", "max",
                     "cycles within every rating"], stats),
         html.figure(out_dir / "spread.png", "Per-cycle spread: robust against single-trial"),
         html.table(["cycle", *(f"robust: {h}" for h, _ in SHOWN.values()),
