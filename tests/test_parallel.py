@@ -158,3 +158,15 @@ def test_ctrl_c_to_the_whole_process_group_closes_the_cluster_cleanly(tmp_path: 
     assert process.returncode == 130, err
     assert out.strip() == "interrupted"
     assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+
+
+def test_the_only_worker_dying_loses_the_shared_data_and_they_are_sent_again(
+        tmp_path: Path) -> None:
+    values = np.arange(40.0).reshape(8, 5)
+    marker = tmp_path / "killed"
+    with TaskPool("local", workers=1) as pool:
+        shared = pool.share((str(marker), values))
+        result = pool.map(die_once, range(8), shared)
+        assert marker.exists()
+        assert result == [float(np.sum(v ** 2)) for v in values]
+        assert pool.map(die_once, [0], shared) == [float(np.sum(values[0] ** 2))]

@@ -23,7 +23,8 @@ ADDRESS (e.g. ``"tcp://10.0.0.5:8786"``)
 A task that raises is retried ``retries`` times; a worker process that dies mid-task (killed,
 out of memory) is replaced by its nanny and its tasks are run again elsewhere (the scheduler's
 ``distributed.scheduler.allowed-failures``, default 3), so it costs a retry, not the run. The
-shared data survive as long as one worker holding them does (they are broadcast to all).
+shared data are broadcast to every worker; should every worker holding them die, they are sent
+again from here and the map is run again (the same results: every task is a pure function).
 
 Ctrl-C: the workers of an embedded cluster are started with SIGINT blocked, so the
 interrupt reaches only this process (also one sent to the whole process group, as a terminal
@@ -36,6 +37,7 @@ from __future__ import annotations
 
 import logging
 import os
+from concurrent.futures import CancelledError
 import signal
 import threading
 import time
@@ -65,13 +67,15 @@ class SchedulerError(AnkleoptError):
     """A scheduler that cannot be used: a bad name or address, a cluster that does not start."""
 
 
-@dataclass(frozen=True)
+@dataclass
 class Shared(Generic[S]):
     """Read-only data shared by every task: the value itself (serial) or its Dask future,
-    valid while the pool stays open (``session``: which opening of the pool made it)."""
+    valid while the pool stays open (``session``: which opening of the pool made it);
+    ``local`` keeps the value here, to send it again should every worker holding it die."""
 
     value: Any
     session: int = 0
+    local: Any = None
 
 
 def check_scheduler(scheduler: str | None) -> str:
@@ -194,7 +198,10 @@ class TaskPool:
                     self._cluster = LocalCluster(
                         n_workers=self.workers or os.cpu_count() or 1, threads_per_worker=1,
                         processes=True, dashboard_address=None, silence_logs=logging.ERROR,
-                        env=dict(WORKER_ENVIRONMENT))
+                        env=dict(WORKER_ENVIRONMENT),
+                        # no dashboard; the scheduler's small HTTP server (health checks)
+                        # on a free port, not 8787, which another cluster may hold
+                        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
                     self._client = Client(self._cluster)
                     self._client.register_plugin(_ignore_interrupts_plugin())
             else:
@@ -234,7 +241,7 @@ class TaskPool:
         if self._client is None:
             return Shared(value, self.session)
         [future] = self._client.scatter([value], broadcast=True, hash=False)
-        return Shared(future, self.session)
+        return Shared(future, self.session, value)
 
     def map(self, fn: Callable[[Any, T], R], items: Iterable[T],
             shared: Shared[S] | None = None) -> list[R]:
@@ -247,9 +254,19 @@ class TaskPool:
         items = list(items)
         if shared is not None and shared.session != self.session:
             raise SchedulerError("shared data of a pool since closed: share them again")
-        data = None if shared is None else shared.value
         if self._client is None:
-            return [fn(data, item) for item in items]
+            return [fn(None if shared is None else shared.value, item) for item in items]
+        try:
+            return self._submit(fn, items, shared)
+        except CancelledError:  # the shared data were lost with every worker holding them
+            if shared is None:
+                raise
+            [shared.value] = self._client.scatter([shared.local], broadcast=True, hash=False)
+            return self._submit(fn, items, shared)
+
+    def _submit(self, fn: Callable[[Any, T], R], items: list[T],
+                shared: Shared[Any] | None) -> list[R]:
+        data = None if shared is None else shared.value
         futures = [self._client.submit(fn, data, item, pure=False, retries=self.retries)
                    for item in items]
         try:
