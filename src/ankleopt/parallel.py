@@ -37,11 +37,11 @@ from __future__ import annotations
 
 import logging
 import os
-from concurrent.futures import CancelledError
 import signal
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import CancelledError
 from contextlib import contextmanager
 from dataclasses import dataclass
 from types import TracebackType
