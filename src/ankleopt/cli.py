@@ -461,6 +461,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     Writes best_design.toml (for simulate/study --design), pareto.csv and pareto.png/svg,
     comparison.png/svg, optimization.json and report.html (optimum vs no spring vs the seed's
     spring). Checkpoints every generation; --resume continues an interrupted run exactly.
+    With --trials, a robust design over a trial set against the single-trial optimum
+    (robust.json, per_cycle.csv, spread.png/svg, report.html), on Dask (--scheduler).
     """
     from tqdm import tqdm
 
