@@ -15,8 +15,8 @@ designs (``SPRING_TASK_SIZE``), the per-cycle data shared with the workers once.
 Three runs: ``serial`` (this process, numba's threads over the designs: all cores), a
 LocalCluster of 1 and of 2 worker processes (one thread each). Every run's aggregate is
 checked bit for bit against the serial one. Peak memory: this process's Python allocations
-(``tracemalloc``) and peak resident size, each worker's peak resident size
-(``getrusage`` in the worker).
+(``tracemalloc``, per run) and peak resident size (over the whole benchmark), each worker's
+peak resident size (``VmHWM``, in the worker).
 
 Extrapolation: with the 1- and 2-worker wall times ``T1 = W + O`` and ``T2 = W / 2 + O``
 (``W`` the work that divides among workers, ``O`` what does not: the driver's assembly of the
@@ -42,7 +42,16 @@ from ankleopt.simulation import Design
 
 
 def peak_rss_mib() -> float:
-    """This process's peak resident set size [MiB] (Linux: ru_maxrss in KiB)."""
+    """This process's peak resident set size [MiB]: ``VmHWM`` of ``/proc/self/status`` (Linux;
+    unlike ``ru_maxrss`` it is not inherited from the parent by a spawned worker), else
+    ``ru_maxrss``."""
+    try:
+        with open("/proc/self/status") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return float(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
@@ -111,9 +120,8 @@ def main() -> None:
         began = time.perf_counter()
         values, feasible = run(problem, x, args.block)
         elapsed = time.perf_counter() - began
-        worker_rss = ([r / 1024.0 for r in pool.client.run(
-            lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss).values()]
-            if pool.client is not None else [])
+        worker_rss = (list(pool.client.run(peak_rss_mib).values())
+                      if pool.client is not None else [])
         pool.close()
         _, driver_peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
