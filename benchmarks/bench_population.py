@@ -21,6 +21,8 @@ peak resident size (``VmHWM``, in the worker).
 Extrapolation: with the 1- and 2-worker wall times ``T1 = W + O`` and ``T2 = W / 2 + O``
 (``W`` the work that divides among workers, ``O`` what does not: the driver's assembly of the
 results, the task round trips), ``T(N) = W / N + O``; the cluster's start-up is timed apart.
+On a machine shared with other work the wall times are unreliable, so the same model is also
+given in CPU time: ``W`` the workers' CPU seconds over the run, ``O`` the driver's.
 """
 
 from __future__ import annotations
@@ -53,6 +55,12 @@ def peak_rss_mib() -> float:
     except OSError:
         pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def cpu_seconds() -> float:
+    """CPU time of this process so far, all its threads [s]."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
 
 
 def cycles(count: int) -> tuple[list[str], list[Any]]:
@@ -108,6 +116,7 @@ def main() -> None:
     CycleSetProblem(problems[:1], labels[:1]).evaluate(x[:10])  # compile / load the kernel
     reference: np.ndarray | None = None
     times: dict[str, float] = {}
+    cpu: dict[str, tuple[float, float]] = {}
     for name, workers in (("serial", None), ("1 worker", 1), ("2 workers", 2)):
         tracemalloc.start()
         pool = TaskPool("serial" if workers is None else "local", workers=workers)
@@ -115,11 +124,20 @@ def main() -> None:
         pool.open()
         start_up = time.perf_counter() - opened
         problem = CycleSetProblem(problems, labels, aggregate="worst", pool=pool)
-        if workers is not None:  # warm: the workers load the kernel and get the data once
-            problem.evaluate(x[:10])
+        if workers is not None:  # warm: every worker loads the kernel and gets the data
+            size, problem.task_size = problem.task_size, 1
+            problem.evaluate(x[:4 * workers])
+            problem.task_size = size
+        worker_cpu = (sum(pool.client.run(cpu_seconds).values())
+                      if pool.client is not None else 0.0)
+        driver_cpu = cpu_seconds()
         began = time.perf_counter()
         values, feasible = run(problem, x, args.block)
         elapsed = time.perf_counter() - began
+        driver_cpu = cpu_seconds() - driver_cpu
+        worker_cpu = (sum(pool.client.run(cpu_seconds).values()) - worker_cpu
+                      if pool.client is not None else 0.0)
+        cpu[name] = (driver_cpu, worker_cpu)
         worker_rss = (list(pool.client.run(peak_rss_mib).values())
                       if pool.client is not None else [])
         pool.close()
@@ -130,19 +148,25 @@ def main() -> None:
         reference = values if reference is None else reference
         times[name] = elapsed
         print(f"{name:>9}: {elapsed:7.1f} s wall ({work / elapsed:.2e} design-samples/s; "
-              f"cluster start {start_up:.1f} s apart), {int(feasible.sum())} feasible; driver "
+              f"cluster start {start_up:.1f} s apart), CPU {cpu[name][0]:.1f} s here + "
+              f"{cpu[name][1]:.1f} s in the workers; {int(feasible.sum())} feasible; driver "
               f"peak {driver_peak / 2**20:.0f} MiB traced, {peak_rss_mib():.0f} MiB resident"
               + (f"; workers' peak resident {', '.join(f'{r:.0f}' for r in worker_rss)} MiB"
                  if worker_rss else "") + f"; {same}")
     t1, t2 = times["1 worker"], times["2 workers"]
-    divisible, fixed = 2.0 * (t1 - t2), max(2.0 * t2 - t1, 0.0)
-    print(f"model T(N) = W/N + O from 1 and 2 workers: W = {divisible:.1f} s, O = {fixed:.1f} "
-          f"s; speed-up at 2 workers {t1 / t2:.2f}x on {cores} cores")
-    for n in (4, 8, 16, 64):
-        print(f"  N = {n:>2} workers (one core each): T ~ {divisible / n + fixed:.1f} s")
-    print("(on a machine of 2 cores shared with other work the measured times are noisy; "
-          "O grows with the tasks' count and the driver's assembly, W/N assumes a core per "
-          "worker)")
+    divisible, fixed = 2.0 * (t1 - t2), 2.0 * t2 - t1
+    print(f"wall-time model T(N) = W/N + O from 1 and 2 workers: W = {divisible:.1f} s, "
+          f"O = {fixed:.1f} s; speed-up at 2 workers {t1 / t2:.2f}x on {cores} cores "
+          f"(load average now {os.getloadavg()[0]:.1f})")
+    work_cpu = cpu["2 workers"][1]  # what divides among workers: their CPU time
+    driver = cpu["2 workers"][0]    # what does not: the driver's (assembly, serialisation)
+    print(f"CPU-time model (not slowed by other work on the machine): the tasks' CPU time "
+          f"W = {work_cpu:.1f} s (serial's numba threads: {cpu['serial'][0]:.1f} s), the "
+          f"driver's O = {driver:.1f} s; T(N) ~ W/N + O on N free cores:")
+    for n in (1, 2, 4, 8, 16, 64):
+        print(f"  N = {n:>2} workers: T ~ {work_cpu / n + driver:.1f} s")
+    print("(W/N assumes a free core per worker and tasks >= 2N; O grows with the number of "
+          "designs: the driver assembles every design's per-cycle results)")
 
 
 if __name__ == "__main__":
