@@ -155,6 +155,10 @@ class DiesOnce:
     def bounds(self) -> list[tuple[float, float]]:
         return self.inner.bounds
 
+    @property
+    def design_limits(self) -> dict[str, float]:
+        return self.inner.design_limits
+
     def evaluate(self, x: np.ndarray) -> Evaluation:
         if not os.path.exists(self.marker):
             Path(self.marker).write_text("killed once")
