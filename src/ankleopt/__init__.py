@@ -53,6 +53,8 @@ _SUBMODULES = frozenset({
 })
 #: trial sets and populations (``ankleopt population``)
 _SUBMODULES = _SUBMODULES | {"trials", "population"}
+#: tasks serially or on Dask (``optimize --trials``)
+_SUBMODULES = _SUBMODULES | {"parallel"}
 
 
 def __getattr__(name: str) -> Any:

@@ -2,7 +2,8 @@
 
 ``problem`` (variables, bounds, the fast evaluation), ``kernel`` (the compiled evaluation),
 ``search`` (differential evolution, NSGA-II, checkpoints), ``objectives`` (the registry),
-``runner`` (:func:`optimize_springs`, what ``ankleopt optimize`` runs).
+``runner`` (:func:`optimize_springs`, what ``ankleopt optimize`` runs); ``robust`` and
+``robust_runner`` (designs over a trial set, ``optimize --trials``).
 Names are loaded on first use, so ``from ankleopt.optimize.objectives import ...`` stays light.
 """
 
@@ -28,7 +29,7 @@ _LAZY = {
 
 #: The subpackage's modules, reachable as attributes.
 _MODULES = frozenset({"chain", "checkpoint", "codesign", "codesign_runner", "kernel",
-                      "objectives", "problem", "runner", "search"})
+                      "objectives", "problem", "robust", "robust_runner", "runner", "search"})
 
 
 def __getattr__(name: str) -> Any:
