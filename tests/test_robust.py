@@ -335,3 +335,21 @@ def test_a_violation_names_its_worst_cycle_and_that_cycles_limit(
                  if m.startswith("peak |spring force|")]
     assert f"{per_cycle[worst]:.4g} N" in message
     assert message.endswith(f"(cycle {trials.labels[worst]})")
+
+
+def test_resuming_a_finished_robust_run_reproduces_it(trials: TrialCycles, tmp_path: Path) -> None:
+    subset = TrialCycles(labels=trials.labels[:2], gaits=trials.gaits[:2], source="test")
+    settings = OptimizeSettings(generations=4)
+    robust = RobustSettings(aggregate="mean", scheduler="serial")
+    first = robust_springs(settings=settings, trials=subset, robust=robust,
+                           checkpoint_dir=tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["robust_3-4_energy.npz",
+                                                          "single_3-4_energy.npz"]
+    again = robust_springs(settings=settings, trials=subset, robust=robust,
+                           checkpoint_dir=tmp_path, resume=True)
+    assert np.array_equal(first.best.robust.x, again.best.robust.x)
+    assert first.best.robust.history == again.best.robust.history
+    other = RobustSettings(aggregate="worst", scheduler="serial")  # another problem
+    with pytest.raises(OptimizationError):
+        robust_springs(settings=settings, trials=subset, robust=other,
+                       checkpoint_dir=tmp_path, resume=True)

@@ -28,7 +28,7 @@ import hashlib
 import json
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -147,7 +147,10 @@ def evaluate_task(problems: Sequence[SearchProblem], item: tuple[slice, Array]
                   ) -> list[Evaluation]:
     """One task: designs ``x`` on each cycle of a group (module level: the workers import it)."""
     group, x = item
-    return [problems[j].evaluate(x) for j in range(group.start, group.stop)]
+    # without its per-cycle copy of the objectives (a one-cycle problem's are the same
+    # numbers): less to send back and unpickle
+    return [replace(problems[j].evaluate(x), per_cycle={})
+            for j in range(group.start, group.stop)]
 
 
 class CycleSetProblem:
