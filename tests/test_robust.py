@@ -353,3 +353,17 @@ def test_resuming_a_finished_robust_run_reproduces_it(trials: TrialCycles, tmp_p
     with pytest.raises(OptimizationError):
         robust_springs(settings=settings, trials=subset, robust=other,
                        checkpoint_dir=tmp_path, resume=True)
+
+
+def test_cli_trials_with_vary_runs_the_robust_codesign(tmp_path: Path) -> None:
+    out = tmp_path / "cd"
+    result = CliRunner().invoke(main, ["optimize", "--trials", "bundled", "--vary",
+                                       "spring,drive", "--motors", "design", "--generations",
+                                       "2", "--scheduler", "serial", "--quiet", "--out",
+                                       str(out)])
+    assert result.exit_code in (0, 3), result.output
+    summary = json.loads((out / "robust.json").read_text())
+    assert summary["kind"] == "codesign" and summary["options"]["vary"] == ["spring", "drive"]
+    assert len(summary["candidates"]) == 1  # the design's own motor
+    assert summary["best"]["robust_value"] <= summary["best"]["single_trial_value_on_set"] or (
+        summary["best"]["single_trial_violated_limits_on_set"])
