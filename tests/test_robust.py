@@ -367,3 +367,18 @@ def test_cli_trials_with_vary_runs_the_robust_codesign(tmp_path: Path) -> None:
     assert len(summary["candidates"]) == 1  # the design's own motor
     assert summary["best"]["robust_value"] <= summary["best"]["single_trial_value_on_set"] or (
         summary["best"]["single_trial_violated_limits_on_set"])
+
+
+def test_cli_default_local_cluster_gives_the_serial_numbers(tmp_path: Path) -> None:
+    summaries = []
+    for extra in (["--scheduler", "serial"], ["--workers", "2"]):  # default: LocalCluster
+        out = tmp_path / extra[0].strip("-")
+        result = CliRunner().invoke(main, ["optimize", "--trials", "bundled", "--aggregate",
+                                           "worst", "--generations", "3", "--quiet", *extra,
+                                           "--out", str(out)])
+        assert result.exit_code == 0, result.output
+        summaries.append(json.loads((out / "robust.json").read_text()))
+    serial, local = summaries
+    assert (serial["scheduler"], local["scheduler"], local["workers"]) == ("serial", "local", 2)
+    assert serial["candidates"] == local["candidates"]
+    assert serial["per_cycle"] == local["per_cycle"]
