@@ -382,3 +382,16 @@ def test_cli_default_local_cluster_gives_the_serial_numbers(tmp_path: Path) -> N
     assert (serial["scheduler"], local["scheduler"], local["workers"]) == ("serial", "local", 2)
     assert serial["candidates"] == local["candidates"]
     assert serial["per_cycle"] == local["per_cycle"]
+
+
+def test_cli_resume_of_a_finished_robust_folder_reproduces_it(tmp_path: Path) -> None:
+    out = tmp_path / "r"
+    args = ["optimize", "--trials", "bundled", "--generations", "3", "--scheduler", "serial",
+            "--quiet", "--out", str(out)]
+    assert CliRunner().invoke(main, args).exit_code == 0
+    first = json.loads((out / "robust.json").read_text())
+    result = CliRunner().invoke(main, [*args, "--resume"])
+    assert result.exit_code == 0, result.output
+    again = json.loads((out / "robust.json").read_text())
+    assert first["candidates"] == again["candidates"]
+    assert first["per_cycle"] == again["per_cycle"]

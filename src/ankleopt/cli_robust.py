@@ -12,6 +12,7 @@ results are written, each error named); 130 interrupted.
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -73,6 +74,9 @@ def robust_command(*, design_file: Path | None, trials: str, aggregate: str,
     def body(folder: Path) -> Outcome:
         design = _design(design_file)
         cycles = load_trial_cycles(trials, design)
+        finished = out_dir / "checkpoints"
+        if resume and not (folder / "checkpoints").exists() and finished.is_dir():
+            shutil.copytree(finished, folder / "checkpoints")  # a finished run: reproduce it
         with tqdm(desc="robust", unit="gen", disable=_progress_disabled(quiet),
                   leave=False) as bar:
             def tick(phase: str, generation: int, total: int) -> None:
