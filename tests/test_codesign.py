@@ -176,3 +176,22 @@ def test_codesigned_trajectory_resimulates_through_the_design_file(tmp_path):
     assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
         summary["best"]["value"], rel=1e-9)
     assert summary["motors"][0]["no_spring"] is not None
+
+
+def test_codesign_on_a_local_cluster_equals_the_serial_run():
+    """Each motor one task on a real Dask LocalCluster of 2 worker processes: the same
+    designs and numbers as the serial run, bit for bit."""
+    from ankleopt.optimize.codesign import catalogue_motors
+    from ankleopt.optimize.codesign_runner import codesign
+
+    motors = catalogue_motors()[:3]
+    settings = CoDesignSettings(vary=("spring", "trajectory", "drive"), samples=48)
+    kwargs = {"motors": motors, "generations": 2, "population": 4, "seed": 1}
+    serial = codesign(Design(), settings, scheduler="serial", **kwargs)
+    cluster = codesign(Design(), settings, scheduler="local", workers=2, **kwargs)
+    for a, b in zip(serial.runs, cluster.runs, strict=True):
+        assert a.motor == b.motor
+        np.testing.assert_array_equal(a.result.x, b.result.x)
+        np.testing.assert_array_equal(a.warm_start.x, b.warm_start.x)
+        assert a.simulation.summary()["electrical_energy_per_stride_J"] == \
+            b.simulation.summary()["electrical_energy_per_stride_J"]

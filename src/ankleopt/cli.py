@@ -408,7 +408,8 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
               help="With --aggregate cvar: the share of the worst cycles averaged.")
 @click.option("--scheduler", default="local", show_default=True,
               metavar="local|serial|ADDRESS",
-              help="With --trials: where the evaluations run: an embedded Dask LocalCluster, "
+              help="With --trials or --vary: where the evaluations (the co-design: each "
+                   "motor) run: an embedded Dask LocalCluster, "
                    "this process only, or an existing Dask scheduler's address "
                    "(tcp://HOST:8786).")
 @click.option("--workers", type=click.IntRange(1, 4096), default=None,
@@ -508,13 +509,16 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
                        task=(ankle_band_deg, work_fraction), resume=resume, quiet=quiet,
                        out_dir=out_dir)
         return
-    if scheduler != "local" or workers is not None or cvar_alpha != 0.2:
-        _fail(click.BadParameter("--scheduler, --workers and --cvar-alpha go with --trials"))
+    if cvar_alpha != 0.2:
+        _fail(click.BadParameter("--cvar-alpha goes with --trials"))
     if vary_list is not None:
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,
-                  (ankle_band_deg, work_fraction), trajectory_profile, resume, quiet, out_dir)
+                  (ankle_band_deg, work_fraction), trajectory_profile, (scheduler, workers),
+                  resume, quiet, out_dir)
         return
+    if scheduler != "local" or workers is not None:
+        _fail(click.BadParameter("--scheduler and --workers go with --trials or --vary"))
     if motors_source is not None:
         _fail(click.BadParameter("--motors goes with --vary (the co-design)"))
     settings = _run(OptimizeSettings, objective=objective, pareto=tuple(pareto),
@@ -553,7 +557,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
 def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: list[str],
               mode: str, stiffness_max: float, free_length: tuple[float, float],
               half_width: float, seed: int, generations: int, motors_source: str | None,
-              task: tuple[float, float], trajectory_profile: str, resume: bool, quiet: bool,
+              task: tuple[float, float], trajectory_profile: str,
+              cluster: tuple[str, int | None], resume: bool, quiet: bool,
               out_dir: Path) -> None:
     """``optimize --vary``: the co-design of spring, trajectory and drive, per motor."""
     from tqdm import tqdm
@@ -588,7 +593,8 @@ def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: 
 
             result = codesign(design, settings, objective=objective, motors=motors, seed=seed,
                               generations=generations, checkpoint_dir=folder / "checkpoints",
-                              resume=resume, progress=tick)
+                              resume=resume, progress=tick, scheduler=cluster[0],
+                              workers=cluster[1])
         paths = write_codesign(result, folder, command=_command_line())
         code = EXIT_OK if result.feasible else EXIT_NO_FEASIBLE_DESIGN
         return Outcome(codesign_text(result), paths, exit_code=code, list_paths=False)

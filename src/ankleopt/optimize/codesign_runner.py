@@ -16,9 +16,11 @@ import numpy as np
 
 from ankleopt.drive import Motor
 from ankleopt.errors import OptimizationError
+from ankleopt.gait import GaitCycle
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings, motors_for
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.optimize.search import OptimizationResult, optimize_single
+from ankleopt.parallel import TaskPool, check_scheduler
 from ankleopt.simulation import Design, SimulationResult, simulate
 from ankleopt.task import task_constraints
 
@@ -160,7 +162,8 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
              objective: str = "energy", motors: Sequence[Motor] | None = None, seed: int = 0,
              generations: int = 60, population: int = 8,
              checkpoint_dir: str | Path | None = None, resume: bool = False,
-             progress: Progress | None = None) -> CoDesign:
+             progress: Progress | None = None, scheduler: str | None = "serial",
+             workers: int | None = None) -> CoDesign:
     """Co-design spring, trajectory and drive for each motor; simulate every optimum in full.
 
     Parameters
@@ -178,7 +181,15 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
     checkpoint_dir : path, optional
         A checkpoint per motor after every generation; ``resume`` continues them.
     progress : callable, optional
-        ``progress(phase, generation, generations)``.
+        ``progress(phase, generation, generations)`` (on a cluster: once per motor, at its
+        end).
+    scheduler : str, optional
+        Where the motors run, one task each (:class:`ankleopt.parallel.TaskPool`):
+        ``"serial"`` (default: here, one after the other), ``"local"`` (an embedded Dask
+        LocalCluster, a worker process per core) or a scheduler's address. The results are
+        the same, bit for bit: each motor's search is a pure function of its inputs.
+    workers : int, optional
+        Worker processes of the local cluster (default: the cores).
 
     Returns
     -------
@@ -189,45 +200,80 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
     if objective not in OBJECTIVES:
         raise OptimizationError(f"objective {objective!r} is not one of {sorted(OBJECTIVES)}")
     gait = design.gait.load()
-    directory = Path(checkpoint_dir) if checkpoint_dir is not None else None
-    runs = []
-    for index, motor in enumerate(motors_for(design, motors)):
-        problem = CoDesignProblem(design, settings, motor=motor, gait=gait)
-        phase = f"motor {index + 1}: {motor.name}"
-        path = None if directory is None else directory / f"codesign_{index + 1}_{objective}.npz"
-
-        def tick(generation: int, best: float, _phase: str = phase) -> None:
-            if progress is not None:
-                progress(_phase, generation, generations)
-
-        warm, x0, plain = None, None, None
-        if "spring" in settings.vary and len(settings.vary) > 1:
-            plain = CoDesignProblem(design, replace(settings, vary=tuple(
-                v for v in settings.vary if v != "spring")), motor=motor, gait=gait)
-            start = None if path is None else path.with_name(path.stem + "_no_spring.npz")
-
-            def plain_tick(generation: int, best: float, _phase: str = phase) -> None:
-                tick(generation, best, _phase + " (no spring)")
-
-            warm = optimize_single(plain, objective, seed=seed, generations=generations,
-                                   population=population, checkpoint=start,
-                                   resume=resume and start is not None and start.exists(),
-                                   progress=plain_tick)
-            x0 = problem.without_spring(dict(zip(plain.names, np.asarray(warm.x, dtype=float),
-                                                 strict=True)))
-        result = optimize_single(problem, objective, seed=seed, generations=generations,
-                                 population=population, checkpoint=path,
-                                 resume=resume and path is not None and path.exists(),
-                                 progress=tick, x0=x0)
-        full = simulate(result.best_design, gait)
-        baseline = None if warm is None else simulate(warm.best_design, gait)
-        runs.append(MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                             violations=full_violations(full, problem), warm_start=warm,
-                             no_spring=baseline,
-                             no_spring_violations=() if baseline is None or plain is None
-                             else full_violations(baseline, plain)))
+    job = _MotorJob(design=design, settings=settings, objective=objective, seed=seed,
+                    generations=generations, population=population, gait=gait,
+                    directory=Path(checkpoint_dir) if checkpoint_dir is not None else None,
+                    resume=resume)
+    items = list(enumerate(motors_for(design, motors)))
+    if len(items) == 1 or check_scheduler(scheduler) == "serial":
+        runs = [run_motor(job, item, progress) for item in items]
+    else:  # one task per motor: coarse (seconds each), identical to the serial run
+        with TaskPool(scheduler, workers=workers) as pool:
+            runs = pool.map(run_motor, items, pool.share(job))
+        if progress is not None:
+            for index, motor in items:
+                progress(f"motor {index + 1}: {motor.name}", generations, generations)
     return CoDesign(design=design, settings=settings, objective=objective, runs=tuple(runs),
                     reference=simulate(design, gait))
 
 
-__all__ = ["CoDesign", "MotorRun", "codesign", "full_violations"]
+@dataclass(frozen=True)
+class _MotorJob:
+    """What every motor's co-design shares (sent to each worker once)."""
+
+    design: Design
+    settings: CoDesignSettings
+    objective: str
+    seed: int
+    generations: int
+    population: int
+    gait: GaitCycle
+    directory: Path | None
+    resume: bool
+
+
+def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None = None
+              ) -> MotorRun:
+    """The co-design of one motor (``item``: its index in the list and the motor): a pure
+    function of its inputs, so it runs the same here or on a worker."""
+    index, motor = item
+    design, settings, gait = job.design, job.settings, job.gait
+    objective, generations = job.objective, job.generations
+    problem = CoDesignProblem(design, settings, motor=motor, gait=gait)
+    phase = f"motor {index + 1}: {motor.name}"
+    directory = job.directory
+    path = None if directory is None else directory / f"codesign_{index + 1}_{objective}.npz"
+
+    def tick(generation: int, best: float, _phase: str = phase) -> None:
+        if progress is not None:
+            progress(_phase, generation, generations)
+
+    warm, x0, plain = None, None, None
+    if "spring" in settings.vary and len(settings.vary) > 1:
+        plain = CoDesignProblem(design, replace(settings, vary=tuple(
+            v for v in settings.vary if v != "spring")), motor=motor, gait=gait)
+        start = None if path is None else path.with_name(path.stem + "_no_spring.npz")
+
+        def plain_tick(generation: int, best: float, _phase: str = phase) -> None:
+            tick(generation, best, _phase + " (no spring)")
+
+        warm = optimize_single(plain, objective, seed=job.seed, generations=generations,
+                               population=job.population, checkpoint=start,
+                               resume=job.resume and start is not None and start.exists(),
+                               progress=plain_tick)
+        x0 = problem.without_spring(dict(zip(plain.names, np.asarray(warm.x, dtype=float),
+                                             strict=True)))
+    result = optimize_single(problem, objective, seed=job.seed, generations=generations,
+                             population=job.population, checkpoint=path,
+                             resume=job.resume and path is not None and path.exists(),
+                             progress=tick, x0=x0)
+    full = simulate(result.best_design, gait)
+    baseline = None if warm is None else simulate(warm.best_design, gait)
+    return MotorRun(motor=motor, problem=problem, result=result, simulation=full,
+                    violations=full_violations(full, problem), warm_start=warm,
+                    no_spring=baseline,
+                    no_spring_violations=() if baseline is None or plain is None
+                    else full_violations(baseline, plain))
+
+
+__all__ = ["CoDesign", "MotorRun", "codesign", "full_violations", "run_motor"]
