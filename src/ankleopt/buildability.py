@@ -71,9 +71,9 @@ DEFAULT_MIN_ASSEMBLY_MARGIN = 1.0 * _MM
 #: Default fixed body of the actuator beyond its travel [m]: 60 mm, an assumption (nut,
 #: bearings and end fittings of a small ball screw; Table 1's has 100.5 - 26 = 74.5 mm).
 DEFAULT_ACTUATOR_BODY_LENGTH = 60.0 * _MM
-#: Stations over the stroke range for the envelope (the joints move on arcs; 65 stations on
-#: Table 1's range leave less than 2 um between stations' chords and the arcs).
-ENVELOPE_STATIONS = 65
+#: Stations over the stroke range for the envelope (the joints move on arcs; 257 stations on
+#: any valid range leave about 1 um or less between the stations and the arcs).
+ENVELOPE_STATIONS = 257
 #: The task's ankle range when none is given: Table 1's reach [rad] (-9.61 to -0.05 deg).
 TABLE1_ANKLE_RANGE = ankle_angle_range(LinkageGeometry())
 
