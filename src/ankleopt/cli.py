@@ -428,6 +428,18 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
               help="With --vary: the motors to co-design for, each on its own: the bundled "
                    "catalogue (default when the drive varies), the design's own motor "
                    "(default otherwise), or the catalogue plus the rows of a CSV FILE.")
+@click.option("--envelope-mm", "envelope_mm", default="130,105", show_default=True,
+              metavar="WIDTH,HEIGHT",
+              help="With --vary geometry: the box the joints must fit over the whole stroke, "
+                   "fore-aft width and build height below the shank's end [mm] (assumption: "
+                   "Table 1's 119.1 x 94.4 mm plus about 10 %).")
+@click.option("--min-link-mm", default=25.0, show_default=True, metavar="MM",
+              type=click.FloatRange(0.0, 1000.0, min_open=True),
+              help="With --vary geometry: no link shorter than this [mm] (assumption).")
+@click.option("--ankle-range-deg", "ankle_range_deg", default=None, metavar="LOW,HIGH",
+              help="With --vary geometry: the ankle angles the prosthesis must reach [deg], "
+                   "+ dorsiflexion; the target motion is the data clipped to them. Default "
+                   "Table 1's reach, -9.61,-0.05.")
 @click.option("--resume", is_flag=True, help="Continue from the checkpoints in --out.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @OUT_OPTION
@@ -436,6 +448,7 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
              stiffness_max: float, free_length_mm: str, half_width_mm: float, rms_limit: bool,
              seed: int, generations: int, population: int, vary_list: str | None,
              ankle_band_deg: float, work_fraction: float, motors_source: str | None,
+             envelope_mm: str, min_link_mm: float, ankle_range_deg: str | None,
              resume: bool, quiet: bool, out_dir: Path) -> None:
     """Optimise spring stiffness, free length and attachment points against the motor.
 
@@ -468,9 +481,10 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     if two_springs and len(pairs) < 2:
         _fail(click.BadParameter("--two-springs needs two pairs, e.g. --pairs 3-4,2-3"))
     if vary_list is not None:
+        build = _build_limits(envelope_mm, min_link_mm, ankle_range_deg)
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,
-                  (ankle_band_deg, work_fraction), resume, quiet, out_dir)
+                  (ankle_band_deg, work_fraction), resume, quiet, out_dir, build=build)
         return
     if motors_source is not None:
         _fail(click.BadParameter("--motors goes with --vary (the co-design)"))
@@ -507,15 +521,40 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     _execute(out_dir, body, resumable=True, resume=resume)
 
 
+def _pair_mm(text: str, option: str, scale: float) -> tuple[float, float]:
+    """``"A,B"`` -> (A * scale, B * scale), or a one-line usage error naming ``option``."""
+    try:
+        first, second = (float(v) * scale for v in text.split(","))
+    except ValueError:
+        raise click.BadParameter(f"{option} needs two numbers A,B, got {text!r}") from None
+    return first, second
+
+
+def _build_limits(envelope_mm: str, min_link_mm: float, ankle_range_deg: str | None) -> Any:
+    """The ``--vary geometry`` build limits from the options (mm, deg at the edge)."""
+    from ankleopt.buildability import BuildLimits
+
+    width, height = _pair_mm(envelope_mm, "--envelope-mm", 1e-3)
+    fields: dict[str, Any] = {"envelope_width": width, "envelope_height": height,
+                              "min_link_length": min_link_mm * 1e-3}
+    if ankle_range_deg is not None:
+        fields["ankle_range"] = _pair_mm(ankle_range_deg, "--ankle-range-deg",
+                                         math.pi / 180.0)
+    return _run(BuildLimits, **fields)
+
+
 def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: list[str],
               mode: str, stiffness_max: float, free_length: tuple[float, float],
               half_width: float, seed: int, generations: int, motors_source: str | None,
-              task: tuple[float, float], resume: bool, quiet: bool, out_dir: Path) -> None:
-    """``optimize --vary``: the co-design of spring, trajectory and drive, per motor."""
+              task: tuple[float, float], resume: bool, quiet: bool, out_dir: Path, *,
+              build: Any = None) -> None:
+    """``optimize --vary``: the co-design of spring, trajectory, drive (and geometry), per
+    motor."""
     from tqdm import tqdm
 
     from ankleopt.optimize.codesign import CoDesignSettings, catalogue_motors
     from ankleopt.optimize.codesign_runner import codesign
+    from ankleopt.optimize.geometry_space import GeometrySettings
     from ankleopt.optimize.problem import SpringSlot
     from ankleopt.report.codesign import codesign_text, write_codesign
     from ankleopt.springs import SpringMode
@@ -529,8 +568,10 @@ def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: 
         slot = SpringSlot.along_links(design.geometry, pairs[0], half_width,
                                       mode=SpringMode(mode), stiffness_bounds=(0.0, stiffness_max),
                                       free_length_bounds=free_length)
+        geometry = (GeometrySettings(build=build) if build is not None and "geometry" in vary
+                    else GeometrySettings())
         settings = CoDesignSettings(vary=tuple(vary), slot=slot, task=TaskLimits(
-            ankle_band=math.radians(task[0]), work_fraction=task[1]))
+            ankle_band=math.radians(task[0]), work_fraction=task[1]), geometry=geometry)
         source = motors_source or ("catalogue" if "drive" in settings.vary else "design")
         motors = (None if source == "design" else
                   catalogue_motors(None if source == "catalogue" else source))

@@ -185,7 +185,7 @@ def _kernel(geometry: np.ndarray, inertia: np.ndarray, reference: np.ndarray,
     """
     n_geometries, n = stroke.shape
     every = out.shape[2] == 21
-    thigh_length, shank_length = legs[0], legs[1]
+    shank_length = legs[1]  # the thigh's length is in the knee's inputs
     for g in prange(n_geometries):
         l1, l2, l3, l4 = geometry[g, 0], geometry[g, 1], geometry[g, 2], geometry[g, 3]
         e1 = complex(math.cos(geometry[g, 4]), math.sin(geometry[g, 4]))
@@ -237,7 +237,6 @@ def _kernel(geometry: np.ndarray, inertia: np.ndarray, reference: np.ndarray,
             u_t = complex(inputs[j, 4], inputs[j, 5])
             u_s = complex(inputs[j, 6], inputs[j, 7])
             knee_p = complex(inputs[j, 8], inputs[j, 9])
-            knee_v = complex(inputs[j, 10], inputs[j, 11])
             knee_a = complex(inputs[j, 12], inputs[j, 13])
             spin = complex(-w_s * w_s, al_s)
             r = u_s * complex(0.0, -o_down)

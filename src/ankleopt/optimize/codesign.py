@@ -38,6 +38,7 @@ from ankleopt.errors import OptimizationError
 from ankleopt.gait import GaitCycle
 from ankleopt.kinematics import ankle_angle_from_stroke
 from ankleopt.optimize.chain import Baselines, baseline_forces
+from ankleopt.optimize.geometry_space import GeometrySettings
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.optimize.problem import Evaluation, Limits, SpringSlot
 from ankleopt.simulation import Design, StrokeSpec
@@ -58,8 +59,9 @@ from ankleopt.task import (
 
 Array = NDArray[np.float64]
 
-#: The parts of a design the co-design can vary.
-PARTS = ("spring", "trajectory", "drive")
+#: The parts of a design the co-design can vary (``geometry``:
+#: :class:`ankleopt.optimize.geometry_codesign.GeometryCoDesignProblem`).
+PARTS = ("spring", "trajectory", "drive", "geometry")
 #: Mode codes below this are the linear law's (linear, compression-only, tension-only).
 LINEAR_FAMILY_CODES = 4
 #: The trajectory parameters varied by default (seed profile).
@@ -107,6 +109,9 @@ class CoDesignSettings:
         On a coarse grid the motor's limits and the task constraints are tightened by this
         fraction in the search (default 0.02), so that the design found also meets them on the
         full grid; the full simulation decides and reports.
+    geometry : GeometrySettings
+        With ``"geometry"`` in ``vary``: the geometry variables, their bounds and the build
+        limits (:mod:`ankleopt.optimize.geometry_space`).
     """
 
     vary: tuple[str, ...] = PARTS
@@ -120,6 +125,7 @@ class CoDesignSettings:
     limits: Limits = field(default_factory=lambda: Limits(motor_continuous_current=True))
     samples: int | None = None
     search_margin: float = 0.02
+    geometry: GeometrySettings = field(default_factory=GeometrySettings)
 
     def __post_init__(self) -> None:
         vary = tuple(dict.fromkeys(self.vary))
@@ -144,7 +150,7 @@ class CoDesignSettings:
         """The search grid's samples (``None``: the cycle's own)."""
         if self.samples is not None:
             return self.samples
-        return 250 if "trajectory" in self.vary else None
+        return 250 if "trajectory" in self.vary or "geometry" in self.vary else None
 
 
 class CoDesignProblem:
@@ -162,8 +168,14 @@ class CoDesignProblem:
         The cycle (default the design's own), put on the search grid.
     """
 
+    #: Whether this class varies the geometry (its subclass in ``geometry_codesign`` does).
+    varies_geometry = False
+
     def __init__(self, design: Design, settings: CoDesignSettings, *,
                  motor: Motor | None = None, gait: GaitCycle | None = None) -> None:
+        if "geometry" in settings.vary and not self.varies_geometry:
+            raise OptimizationError("--vary geometry needs GeometryCoDesignProblem "
+                                    "(ankleopt.optimize.geometry_codesign)")
         drive = design.drive if motor is None else replace(design.drive, motor=motor)
         self.design = replace(design, springs=(), drive=drive)
         self.settings = settings
@@ -354,28 +366,51 @@ class CoDesignProblem:
                                       chain.stroke.reshape(-1))
             values = basis.values.reshape(8, unique, -1)[:, rows]
             slopes = basis.derivatives.reshape(8, unique, -1)[:, rows]
-            if self.slot.mode.code < LINEAR_FAMILY_CODES:  # linear laws: all designs at once
-                k, l0, ax, ay, bx, by = self._part(x, "spring1_")
-                weights = SpringBasis.weights(np.column_stack([ax, ay]),
-                                              np.column_stack([bx, by]))
-                length, _, stretch, spring_force, share = spring_state(
-                    np.einsum("ik,kin->in", weights, values),
-                    np.einsum("ik,kin->in", weights, slopes), k[:, None], l0[:, None],
-                    self.slot.mode.code)
-            else:  # clutched and nonlinear springs: each through its own law, on its stroke
-                length, stretch, spring_force, share = self._spring_kinds(x, values, slopes)
+            share, stats = self._spring_share(x, values, slopes)
             force += share
-            stats = {"spring_force": np.max(np.abs(spring_force), axis=1),
-                     "spring_deflection": np.max(np.abs(stretch), axis=1),
-                     "spring_length": np.min(length, axis=1)}
+        raw, constraints, details = self._drive_and_limits(
+            x, force, chain.stroke_velocity[rows], chain.stroke_acceleration[rows], stats)
+        if "trajectory" in self.settings.vary:
+            for name, task in self._task(chain, rows, force).items():
+                constraints[name] = np.asarray(task.violation, dtype=float)
+                details[name] = np.asarray(task.value, dtype=float)
+        objectives = {name: raw[name] for name in OBJECTIVES}
+        return Evaluation(objectives=objectives,
+                          per_cycle={name: raw[name][:, None] for name in OBJECTIVES},
+                          constraints=constraints, details=details)
+
+    def _spring_share(self, x: Array, values: Array, slopes: Array
+                      ) -> tuple[Array, dict[str, Array]]:
+        """The spring's share of the actuator force (m, n) [N] of designs ``x`` (m, d) on their
+        spring bases (8, m, n), and its extremes (peak force, deflection, shortest length)."""
+        if self.slot.mode.code < LINEAR_FAMILY_CODES:  # linear laws: all designs at once
+            k, l0, ax, ay, bx, by = self._part(x, "spring1_")
+            weights = SpringBasis.weights(np.column_stack([ax, ay]), np.column_stack([bx, by]))
+            length, _, stretch, spring_force, share = spring_state(
+                np.einsum("ik,kin->in", weights, values),
+                np.einsum("ik,kin->in", weights, slopes), k[:, None], l0[:, None],
+                self.slot.mode.code)
+        else:  # clutched and nonlinear springs: each through its own law, on its stroke
+            length, stretch, spring_force, share = self._spring_kinds(x, values, slopes)
+        return share, {"spring_force": np.max(np.abs(spring_force), axis=1),
+                       "spring_deflection": np.max(np.abs(stretch), axis=1),
+                       "spring_length": np.min(length, axis=1)}
+
+    def _drive_and_limits(self, x: Array, force: Array, velocity: Array, acceleration: Array,
+                          stats: dict[str, Array]
+                          ) -> tuple[dict[str, Array], dict[str, Array], dict[str, Array]]:
+        """The drive of each design (m, d) on its actuator force, stroke velocity and
+        acceleration (m, n), and the spring and motor constraints: (raw objectives and motor
+        quantities, constraints, details)."""
+        m = x.shape[0]
         raw = {name: np.empty(m) for name in (*OBJECTIVES, "motor_current", "motor_voltage",
                                              "motor_speed", "winding_temperature")}
         motor = self.design.drive.motor
         ambient = self.design.drive.ambient_temperature
         for i in range(m):  # one call of the compiled drive law per design (its own lead/ratio)
             drive = self.drive_for(x[i])
-            s = drive_summary(drive, force[i], chain.stroke_velocity[rows[i]],
-                              chain.stroke_acceleration[rows[i]], period=self.gait.period)
+            s = drive_summary(drive, force[i], velocity[i], acceleration[i],
+                              period=self.gait.period)
             for name, objective in OBJECTIVES.items():
                 key = objective.drive_attribute
                 raw[name][i] = float(getattr(s, key)) if key else float(
@@ -383,7 +418,7 @@ class CoDesignProblem:
             raw["motor_current"][i] = float(s.peak_current)
             raw["motor_voltage"][i] = float(s.peak_voltage)
             raw["motor_speed"][i] = drive.motor_speed_per_velocity * float(
-                np.max(np.abs(chain.stroke_velocity[rows[i]])))
+                np.max(np.abs(velocity[i])))
         samples = force.shape[1]
         # the continuous rating is thermal: a conservative bound on the steady-state peak
         # winding temperature from the stride's sum of i^2 (drive.thermal), exact for the
@@ -415,14 +450,7 @@ class CoDesignProblem:
             constraints["winding_temperature"] = ((raw["winding_temperature"] - ambient)
                                                   / (lim["max_winding_temperature"] - ambient)
                                                   - 1)
-        if "trajectory" in self.settings.vary:
-            for name, task in self._task(chain, rows, force).items():
-                constraints[name] = np.asarray(task.violation, dtype=float)
-                details[name] = np.asarray(task.value, dtype=float)
-        objectives = {name: raw[name] for name in OBJECTIVES}
-        return Evaluation(objectives=objectives,
-                          per_cycle={name: raw[name][:, None] for name in OBJECTIVES},
-                          constraints=constraints, details=details)
+        return raw, constraints, details
 
 
 def motors_for(design: Design, motors: Sequence[Motor] | None) -> tuple[Motor, ...]:

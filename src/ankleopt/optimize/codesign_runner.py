@@ -15,6 +15,7 @@ from pathlib import Path
 from ankleopt.drive import Motor
 from ankleopt.errors import OptimizationError
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings, motors_for
+from ankleopt.optimize.geometry_codesign import GeometryCoDesignProblem, geometry_violations
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.optimize.search import OptimizationResult, optimize_single
 from ankleopt.simulation import Design, SimulationResult, simulate
@@ -151,7 +152,11 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
     directory = Path(checkpoint_dir) if checkpoint_dir is not None else None
     runs = []
     for index, motor in enumerate(motors_for(design, motors)):
-        problem = CoDesignProblem(design, settings, motor=motor, gait=gait)
+        problem: CoDesignProblem
+        if "geometry" in settings.vary:
+            problem = GeometryCoDesignProblem(design, settings, motor=motor, gait=gait)
+        else:
+            problem = CoDesignProblem(design, settings, motor=motor, gait=gait)
         phase = f"motor {index + 1}: {motor.name}"
         path = None if directory is None else directory / f"codesign_{index + 1}_{objective}.npz"
 
@@ -164,8 +169,12 @@ def codesign(design: Design | None = None, settings: CoDesignSettings | None = N
                                  resume=resume and path is not None and path.exists(),
                                  progress=tick)
         full = simulate(result.best_design, gait)
+        if isinstance(problem, GeometryCoDesignProblem):
+            violations = geometry_violations(full, problem)
+        else:
+            violations = full_violations(full, problem)
         runs.append(MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                             violations=full_violations(full, problem)))
+                             violations=violations))
     return CoDesign(design=design, settings=settings, objective=objective, runs=tuple(runs),
                     reference=simulate(design, gait))
 
