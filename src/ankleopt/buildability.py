@@ -71,9 +71,9 @@ DEFAULT_MIN_ASSEMBLY_MARGIN = 1.0 * _MM
 #: Default fixed body of the actuator beyond its travel [m]: 60 mm, an assumption (nut,
 #: bearings and end fittings of a small ball screw; Table 1's has 100.5 - 26 = 74.5 mm).
 DEFAULT_ACTUATOR_BODY_LENGTH = 60.0 * _MM
-#: Stations over the stroke range for the envelope (the joints move on arcs; 257 stations on
-#: any valid range leave about 1 um or less between the stations and the arcs).
-ENVELOPE_STATIONS = 257
+#: Stations over the stroke range for the envelope, and again between the neighbours of the
+#: best station of each extreme (:func:`envelope`).
+ENVELOPE_STATIONS = 65
 #: The task's ankle range when none is given: Table 1's reach [rad] (-9.61 to -0.05 deg).
 TABLE1_ANKLE_RANGE = ankle_angle_range(LinkageGeometry())
 
@@ -146,24 +146,41 @@ def dyad_transmission_angle(geometry: LinkageGeometry, stroke: ArrayLike) -> Arr
     return np.asarray(np.minimum(angle, np.pi - angle))
 
 
+def _moving_joints(geometry: LinkageGeometry, strokes: Array) -> Array:
+    """B and P in M as complex numbers, (2, k)."""
+    angles = closed_form_angles(geometry, strokes)
+    return np.stack([-geometry.link2_length * np.exp(1j * angles["theta2"]),
+                     strokes * np.exp(1j * angles["theta_ac"])])
+
+
 def envelope(geometry: LinkageGeometry, stations: int = ENVELOPE_STATIONS
              ) -> tuple[float, float]:
     """Width and build height of the box holding the joints over the whole stroke [m].
 
     The joints O, A, B, P in the mechanism frame M (x backward, y down with the shank
-    vertical) at ``stations`` strokes over the range: width ``max x - min x``; height from
+    vertical) over the stroke range: width ``max x - min x``; height from
     ``min(min y, -mechanism_offset)`` (the shank segment's distal end, or the highest joint
-    above it) to ``max y``.
+    above it) to ``max y``. Each extreme of B and P is found on ``stations`` strokes, then
+    refined on ``stations`` strokes between the neighbours of the best station.
     """
     strokes = np.linspace(geometry.stroke_min, geometry.stroke_max, stations)
-    angles = closed_form_angles(geometry, strokes)
-    a = geometry.link1_length * np.exp(1j * geometry.theta1)
-    b = -geometry.link2_length * np.exp(1j * angles["theta2"])
-    p = strokes * np.exp(1j * angles["theta_ac"])
-    points = np.concatenate([[0j, a], b, p])
-    width = float(points.real.max() - points.real.min())
-    top = min(float(points.imag.min()), -geometry.mechanism_offset)
-    return width, float(points.imag.max()) - top
+    moving = _moving_joints(geometry, strokes)
+    fixed = np.array([0j, geometry.link1_length * np.exp(1j * geometry.theta1)])
+    extremes = []
+    for part, sign in (("real", 1.0), ("real", -1.0), ("imag", 1.0), ("imag", -1.0)):
+        best = -np.inf
+        for joint in range(2):
+            values = sign * getattr(moving[joint], part)
+            i = int(np.argmax(values))
+            fine = np.linspace(strokes[max(i - 1, 0)], strokes[min(i + 1, stations - 1)],
+                               stations)
+            refined = sign * getattr(_moving_joints(geometry, fine)[joint], part)
+            best = max(best, float(values[i]), float(refined.max()))
+        best = max(best, float(np.max(sign * getattr(fixed, part))))
+        extremes.append(sign * best)
+    max_x, min_x, max_y, min_y = extremes
+    top = min(min_y, -geometry.mechanism_offset)
+    return max_x - min_x, max_y - top
 
 
 def _upper(name: str, value: Array, limit: float, unit: str) -> TaskConstraint:
