@@ -138,3 +138,15 @@ def test_full_violations_name_build_limits(gait):
     full = simulate(problem.design_for(problem.reference_vector()), gait)
     assert any(v.startswith("build: envelope_width 0.1191") for v in
                geometry_violations(full, problem))
+
+
+@pytest.mark.parametrize(("option", "value", "message"), [
+    ("--envelope-mm", "130", "--envelope-mm needs two numbers"),
+    ("--envelope-mm", "0,105", "envelope_width must be a length"),
+    ("--ankle-range-deg", "5,-5", "ankle_range must be (low, high)"),
+])
+def test_bad_build_options_are_one_line(tmp_path, option, value, message):
+    result = CliRunner().invoke(main, ["optimize", "--vary", "geometry,drive", option, value,
+                                       "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert message in result.output and "Traceback" not in result.output

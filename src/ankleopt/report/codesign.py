@@ -5,11 +5,13 @@ It consumes a :class:`~ankleopt.optimize.codesign_runner.CoDesign`; it computes 
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 from ankleopt._version import __version__
-from ankleopt.design_file import design_to_dict, write_design
+from ankleopt.design_file import design_to_dict, geometry_to_file_dict, write_design
+from ankleopt.geometry import LinkageGeometry
 from ankleopt.io.atomic import write_json, write_text
 from ankleopt.optimize.codesign_runner import CoDesign, MotorRun
 from ankleopt.optimize.objectives import OBJECTIVES
@@ -36,6 +38,7 @@ def _row(run: MotorRun) -> dict[str, Any]:
             "violations": list(run.violations),
             "screw_lead_m": design.drive.screw.lead,
             "reduction_ratio": design.drive.reduction.ratio,
+            "geometry": geometry_to_file_dict(design.geometry),
             "variables": dict(zip(run.problem.variable_names(), map(float, run.result.x),
                                   strict=True)),
             "search_value": float(run.result.values[0]),
@@ -66,6 +69,15 @@ def codesign_summary(result: CoDesign, *, command: str = "") -> dict[str, Any]:
     }
 
 
+def geometry_text(geometry: LinkageGeometry) -> str:
+    """One line of a geometry in Table 1's units (mm, deg)."""
+    g = geometry
+    lengths = "/".join(f"{1e3 * g.link_length(k):.1f}" for k in range(1, 5))
+    return (f"L1-L4 {lengths} mm, theta1 {math.degrees(g.theta1):.1f} deg, theta3-foot "
+            f"{math.degrees(g.theta3_foot):.1f} deg, H_MS {1e3 * g.mechanism_offset:.1f} mm, "
+            f"stroke {1e3 * g.stroke_min:.1f}-{1e3 * g.stroke_max:.1f} mm")
+
+
 def codesign_text(result: CoDesign) -> str:
     """The console summary: the best motor and design, and whether it is within every rating."""
     best = result.best
@@ -77,6 +89,8 @@ def codesign_text(result: CoDesign) -> str:
              f"{objective.unit} ({100 * (1 - value / reference):.1f} % below the base design's "
              f"{reference:.4g} {objective.unit}); within every rating: "
              + ("yes" if best.feasible else "NO, exceeds " + "; ".join(best.violations))]
+    if "geometry" in result.settings.vary:
+        lines.append("  its linkage: " + geometry_text(best.simulation.design.geometry))
     for run in result.runs:
         lines.append(f"  {run.motor.name}: {run.value(result.objective):.4g} {objective.unit}"
                      + ("" if run.feasible else f" (exceeds {'; '.join(run.violations)})"))
@@ -115,6 +129,10 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
         f"{summary['best']['improvement_over_reference_pct']:.1f} % below the base design. "
         + ("Within every rating." if best.feasible else
            "<b>Exceeds: " + html.esc("; ".join(best.violations)) + "</b>") + "</p></div>",
+        *([f"<p>The best design's linkage (the geometry varied; base: "
+           f"{html.esc(geometry_text(result.design.geometry))}): "
+           f"{html.esc(geometry_text(best.simulation.design.geometry))}.</p>"]
+          if "geometry" in result.settings.vary else []),
         html.table(headings, rows),
         html.figure(out_dir / "comparison.png", "The co-designed prosthesis against the base "
                                                 "design over the cycle"),
