@@ -20,7 +20,7 @@ from ankleopt.optimize.geometry_codesign import GeometryCoDesignProblem, geometr
 from ankleopt.optimize.geometry_space import GEOMETRY_VARIABLES, GeometrySettings
 from ankleopt.optimize.problem import SpringSlot
 from ankleopt.simulation import Design
-from ankleopt.task import TaskLimits, transmission_angle
+from ankleopt.task import TaskLimits, task_constraints, transmission_angle
 
 VARY = ("geometry", "spring", "trajectory", "drive")
 
@@ -56,7 +56,7 @@ def test_the_geometry_variables_follow_the_other_parts(problem):
 
 
 def test_each_candidate_equals_a_full_simulation_of_its_design(problem):
-    """Energy, peak force, peak power and the transmission-angle constraint of random valid
+    """Energy, peak force, peak power and the task constraints' values of random valid
     candidates from the batched chain equal simulate() of each design (same grid) to 1e-9."""
     rows, _ = _valid_rows(problem, 4)
     assert len(rows) == 4
@@ -71,6 +71,10 @@ def test_each_candidate_equals_a_full_simulation_of_its_design(problem):
             summary["peak_abs_actuator_force_N"], rel=1e-9)
         assert evaluation.objectives["peak_power"][i] == pytest.approx(
             summary["peak_electrical_power_W"], rel=1e-9)
+        tasks = task_constraints(full, problem.settings.task)
+        for name in ("ankle_band", "ankle_work", "transmission_angle", "singularity_distance"):
+            assert evaluation.details[name][i] == pytest.approx(float(tasks[name].value),
+                                                                rel=1e-9, abs=1e-12), name
         angle = float(np.min(transmission_angle(design.geometry, full.stroke.stroke)))
         limit = problem.design_limits["transmission_angle"]
         assert evaluation.constraints["transmission_angle"][i] == pytest.approx(
@@ -150,3 +154,17 @@ def test_bad_build_options_are_one_line(tmp_path, option, value, message):
                                        "--out", str(tmp_path / "o")])
     assert result.exit_code == 2
     assert message in result.output and "Traceback" not in result.output
+
+
+def test_a_spring_attachment_past_its_shortened_link_is_violated(problem):
+    """Link 3 shortened to 80 % with the spring's end on link 3 at its base length: past the
+    link's end by 25 % of it; at 70 % of the base length it is on the link."""
+    names = problem.variable_names()
+    x = problem.reference_vector()
+    x[names.index("geometry_link3_length")] = 0.8 * 0.0652
+    x[names.index("spring1_3-4_a_x")] = 0.0652
+    inside = x.copy()
+    inside[names.index("spring1_3-4_a_x")] = 0.7 * 0.0652
+    evaluation = problem.evaluate(np.stack([x, inside]))
+    assert evaluation.constraints["spring_attachment"][0] == pytest.approx(0.25, rel=1e-12)
+    assert evaluation.constraints["spring_attachment"][1] < 0

@@ -10,10 +10,11 @@ vector. Every candidate is exact, on its own geometry:
   compiled, with its own inertia and ankle reference point);
 * its spring's share from a :class:`~ankleopt.springs.SpringBasis` rebuilt on its geometry;
 * its drive from the one drive law, as the other co-designs;
-* the task constraints on its geometry (the ankle band against the data clipped to the
-  task's ankle range, :attr:`ankleopt.buildability.BuildLimits.ankle_range`, the same for
-  every candidate; the net ankle work; the transmission angle; the distance from the singular
-  strokes) and the buildability constraints (:func:`ankleopt.buildability.build_constraints`).
+* the task constraints on its geometry, as :func:`ankleopt.task.task_constraints` computes
+  them for a simulation (the ankle band against the data clipped to the candidate's own reach,
+  which must cover the task's ankle range, :attr:`ankleopt.buildability.BuildLimits.ankle_range`;
+  the net ankle work; the transmission angle; the distance from the singular strokes) and the
+  buildability constraints (:func:`ankleopt.buildability.build_constraints`).
 
 A candidate whose links cannot close over its stroke range has no kinematics: its objectives
 are the base design's and every constraint other than ``assembly`` counts as violated by 1,
@@ -45,6 +46,7 @@ from ankleopt.springs import SpringBasis, parse_pair
 from ankleopt.task import (
     TaskConstraint,
     ankle_band_constraint,
+    ankle_target,
     ankle_work_constraint,
     delivered_ankle_work,
     minimum_constraint,
@@ -83,9 +85,6 @@ class GeometryCoDesignProblem(CoDesignProblem):
         table = self.geometry_settings.table(self.design.geometry)
         self.names += [f"geometry_{name}" for name, _, _ in table]
         self.bounds += [limits for _, _, limits in table]
-        low, high = self.geometry_settings.build.ankle_range
-        # the target: the data clipped to the task's range, the same for every candidate
-        self._target = np.clip(self.gait.ankle_angle, low, high)
         self._fixed = None
         self._invalid: dict[str, float] | None = None
         build = self.geometry_settings.build
@@ -150,11 +149,14 @@ class GeometryCoDesignProblem(CoDesignProblem):
         return out
 
     def _task_of(self, geometry: LinkageGeometry, stroke: Array, force: Array,
-                 velocity: Array) -> dict[str, TaskConstraint]:
+                 velocity: Array, share: Array) -> dict[str, TaskConstraint]:
         task = self._task_limits
-        band = ankle_band_constraint(ankle_angle_from_stroke(geometry, stroke), self._target,
+        target, _, _ = ankle_target(self.gait.ankle_angle, geometry)  # within its own reach
+        band = ankle_band_constraint(ankle_angle_from_stroke(geometry, stroke), target,
                                      task.ankle_band)
-        work = ankle_work_constraint(delivered_ankle_work(force, velocity, self.gait.period),
+        # the springs' power on the linkage, -F_s dl/dt = -share v (task.delivered_ankle_work)
+        work = ankle_work_constraint(delivered_ankle_work(force, velocity, self.gait.period,
+                                                          -share * velocity),
                                      self._data_work, task.work_fraction)
         angle = minimum_constraint("transmission_angle", transmission_angle(geometry, stroke),
                                    task.min_transmission_angle, "rad")
@@ -203,6 +205,8 @@ class GeometryCoDesignProblem(CoDesignProblem):
                 slopes = np.stack([b.derivatives for b in bases], axis=1)
                 share, stats = self._spring_share(x[valid], values, slopes)
                 force += share
+            else:
+                share = np.zeros_like(force)
             part_raw, part_constraints, part_details = self._drive_and_limits(
                 x[valid], force, chain.stroke_velocity, chain.stroke_acceleration, stats)
             tasks: dict[str, list[TaskConstraint]] = {name: [] for name in _TASK}
@@ -210,7 +214,7 @@ class GeometryCoDesignProblem(CoDesignProblem):
                 assert g is not None
                 cycle_strokes[int(valid[k])] = chain.stroke[k]
                 for name, c in self._task_of(g, chain.stroke[k], force[k],
-                                             chain.stroke_velocity[k]).items():
+                                             chain.stroke_velocity[k], share[k]).items():
                     tasks[name].append(c)
             for name, items in tasks.items():
                 part_constraints[name] = np.array([float(c.violation) for c in items])
@@ -257,7 +261,7 @@ def evaluate_geometry_chunk(problem: GeometryCoDesignProblem, x: Array) -> Evalu
 def geometry_violations(result: SimulationResult, problem: GeometryCoDesignProblem
                         ) -> tuple[str, ...]:
     """The limits a full simulation of a geometry candidate exceeds: every motor rating, the
-    spring limits, the task constraints (the ankle band against the task's target) and every
+    spring limits, the task constraints (:func:`ankleopt.task.task_constraints`) and every
     buildability constraint, on the full grid."""
     from ankleopt.optimize.codesign_runner import full_violations
 
@@ -265,12 +269,7 @@ def geometry_violations(result: SimulationResult, problem: GeometryCoDesignProbl
     geometry = result.design.geometry
     k = result.motion.kinematics
     task = problem.settings.task
-    gait = result.gait
-    low, high = problem.geometry_settings.build.ankle_range
-    own = task_constraints(result, task)
-    own["ankle_band"] = ankle_band_constraint(k.ankle_angle, np.clip(gait.ankle_angle, low,
-                                                                     high), task.ankle_band)
-    for c in own.values():
+    for c in task_constraints(result, task).values():
         if float(c.violation) > 0:
             out.append(f"task: {c.name} {float(c.value):.4g} {c.unit} against its limit "
                        f"{float(c.limit):.4g} {c.unit}")
