@@ -1,6 +1,7 @@
 """The README's worked example and optimisation numbers are what the commands compute now."""
 
 import json
+import math
 import re
 from pathlib import Path
 
@@ -98,3 +99,41 @@ def test_codesign_against_the_seed_design_sentence():
     assert (f"({100 * (1 - float(rows['linear'][4]) / energy):.1f} % and "
             f"{100 * (1 - float(rows['linear'][5]) / power):.1f} % against the seed's design: "
             f"{energy:.2f} J, {power:.1f} W)") in text
+
+
+def _geometry_rows():
+    block = README.split("<!-- geometry-numbers:")[1].split("\n\n")[0]
+    return [[c.strip() for c in line.split("|")[1:-1]] for line in block.splitlines()
+            if line.startswith("| ") and not line.startswith("| linkage")]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("row", _geometry_rows(), ids=lambda r: r[0].split("`")[1])
+def test_geometry_codesign_table(tmp_path, row):
+    """The geometry co-design's rows (Table 1's linkage, the linkage optimised) are what the
+    commands print now; the optimised row's linkage is the README's sentence below the table."""
+    linkage, motor, lead, ratio, energy, power, force, rms, feasible = row
+    vary = ("geometry," if linkage.startswith("optimised") else "") + "spring,trajectory,drive"
+    band = "5" if "±5°" in linkage else "7"
+    result = CliRunner().invoke(main, ["optimize", "--quiet", "--vary", vary,
+                                       "--ankle-band-deg", band, "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "codesign.json").read_text())
+    best = next(m for m in summary["motors"] if m["motor"] == summary["best"]["motor"])
+    assert best["motor"] == motor
+    assert f"{1e3 * best['screw_lead_m']:.2f}" == lead
+    assert f"{best['reduction_ratio']:.2f}" == ratio
+    assert f"{summary['best']['value']:.2f}" == energy
+    assert f"{best['peak_electrical_power_W']:.1f}" == power
+    assert f"{best['peak_abs_actuator_force_N']:.0f}" == force
+    assert f"{best['rms_motor_current_A']:.2f}" == rms
+    assert f"{sum(m['feasible'] for m in summary['motors'])} of {len(summary['motors'])}" \
+        == feasible
+    if linkage.startswith("optimised (`cd-geometry`)"):
+        g = best["geometry"]
+        lengths = "/".join(f"{1e3 * g[f'link{k}_length_m']:.1f}" for k in range(1, 5))
+        assert (f"L1–L4 {lengths} mm, θ1 {math.degrees(g['theta1_rad']):.1f}°, θ3-foot "
+                f"{math.degrees(g['theta3_foot_rad']):.1f}°, H_MS "
+                f"{1e3 * g['mechanism_offset_m']:.1f} mm, stroke "
+                f"{1e3 * g['stroke_min_m']:.1f}–{1e3 * g['stroke_max_m']:.1f} mm") \
+            in " ".join(README.split())

@@ -50,6 +50,7 @@ _LAZY = {
 _SUBMODULES = frozenset({
     "io", "geometry", "kinematics", "gait", "stroke", "inertia", "dynamics", "springs", "drive",
     "metrics", "simulation", "design_file", "study", "optimize", "report", "units", "cli",
+    "buildability",
 })
 
 

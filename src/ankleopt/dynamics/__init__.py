@@ -28,6 +28,7 @@ forces by virtual work (:func:`virtual_work_forces`) and the mechanical energy
 (:func:`mechanical_energy`), for the power balance.
 """
 
+from ankleopt.dynamics import batched
 from ankleopt.dynamics.checks import load_power, mechanical_energy, virtual_work_forces
 from ankleopt.dynamics.loads import ExternalLoads, PointForce, body_of, ground_wrench
 from ankleopt.dynamics.motion import (
@@ -43,6 +44,6 @@ from ankleopt.dynamics.newton_euler import NewtonEulerSolution, newton_euler
 
 __all__ = [
     "BODIES", "FRAMES", "GRAVITY", "UNKNOWNS", "ChainMotion", "ExternalLoads", "FrameMotion",
-    "NewtonEulerSolution", "PointForce", "body_of", "chain_motion", "ground_wrench",
+    "NewtonEulerSolution", "PointForce", "batched", "body_of", "chain_motion", "ground_wrench",
     "load_power", "mechanical_energy", "newton_euler", "virtual_work_forces",
 ]
