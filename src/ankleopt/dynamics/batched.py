@@ -170,7 +170,12 @@ def _body(origin: complex, origin_acceleration: complex, unit: complex, rate: fl
     return origin + r, need, row[3] * second_rate
 
 
-@njit(parallel=True, cache=True, error_model="numpy", fastmath={"contract"})
+#: Floating-point freedoms of the kernel: fused multiply-add, reciprocals, reassociation,
+#: signed zeros, approximate functions; never "no NaN" or "no inf", so a NaN still propagates.
+_FASTMATH = {"contract", "arcp", "reassoc", "nsz", "afn"}
+
+
+@njit(parallel=True, cache=True, error_model="numpy", fastmath=_FASTMATH)
 def _kernel(geometry: np.ndarray, inertia: np.ndarray, reference: np.ndarray,
             legs: np.ndarray, inputs: np.ndarray, stroke: np.ndarray, velocity: np.ndarray,
             acceleration: np.ndarray, gravity: float, link4_rod: bool,

@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from ankleopt.buildability import build_constraints
 from ankleopt.drive import Motor
-from ankleopt.errors import AnkleoptError
+from ankleopt.errors import AnkleoptError, OptimizationError
 from ankleopt.gait import GaitCycle
 from ankleopt.geometry import LinkageGeometry
 from ankleopt.kinematics import ankle_angle_from_stroke
@@ -169,8 +169,6 @@ class GeometryCoDesignProblem(CoDesignProblem):
         """Objectives and constraints of designs ``x`` (m, d) (or one (d,))."""
         x = np.atleast_2d(np.asarray(x, dtype=float))
         if x.shape[1] != self.dimension:
-            from ankleopt.errors import OptimizationError
-
             raise OptimizationError(f"design vectors must have {self.dimension} entries "
                                     f"({', '.join(self.names)}), got {x.shape[1]}")
         m = x.shape[0]
