@@ -98,8 +98,9 @@ def codesign_text(result: CoDesign) -> str:
 
 
 def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") -> list[Path]:
-    """Write ``best_design.toml``, ``codesign.json``, ``comparison.png/.svg`` and
-    ``report.html``; return the paths."""
+    """Write ``best_design.toml``, ``codesign.json``, ``comparison.png/.svg`` (with the
+    geometry varied also ``linkage.png/.svg``, both linkages to scale) and ``report.html``;
+    return the paths."""
     out_dir = Path(out_dir)
     best = result.best
     paths = [write_design(best.simulation.design, out_dir / "best_design.toml")]
@@ -109,6 +110,13 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
                                                  best.simulation)]
     paths += save_figure(plot_comparison(cases, title="Co-designed prosthesis against the base "
                                                       "design"), out_dir, "comparison")
+    varied = "geometry" in result.settings.vary
+    if varied:  # the two linkages to the same scale, at the base design's peak load
+        from ankleopt.report.plots.mechanism import plot_mechanism_comparison
+
+        paths += save_figure(plot_mechanism_comparison(
+            [result.reference, best.simulation], ["base design", "co-designed"]),
+            out_dir, "linkage")
     rows = [[r["motor"], "yes" if r["feasible"] else "no: " + "; ".join(r["violations"]),
              f"{1e3 * r['screw_lead_m']:.2f}", f"{r['reduction_ratio']:.2f}",
              *(format(r[k], fmt) for k, (_, fmt) in COLUMNS.items())]
@@ -136,6 +144,9 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
         html.table(headings, rows),
         html.figure(out_dir / "comparison.png", "The co-designed prosthesis against the base "
                                                 "design over the cycle"),
+        *([html.figure(out_dir / "linkage.png", "The base design's linkage and the "
+                                                "co-designed one, to the same scale")]
+          if varied else []),
         "<p>Files: <code>best_design.toml</code> (the whole design, motor included: "
         "<code>ankleopt simulate --design</code> reproduces these numbers), "
         "<code>codesign.json</code>, figures as PNG and SVG.</p>",
