@@ -414,10 +414,10 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
 @click.option("--population", default=12, show_default=True, type=click.IntRange(4, 10_000),
               help="Population per variable (differential evolution's popsize).")
 @click.option("--vary", "vary_list", metavar="PARTS",
-              help="Co-design: any of spring,trajectory,drive (comma-separated), each motor "
-                   "optimised on its own; without spring, the best design with no spring (the "
-                   "fair baseline). Default: springs only, on the design's trajectory and "
-                   "drive.")
+              help="Co-design: any of spring,trajectory,drive,geometry (comma-separated), "
+                   "each motor optimised on its own; without spring, the best design with no "
+                   "spring (the fair baseline); geometry varies the linkage under the build "
+                   "constraints. Default: springs only, on the design's trajectory and drive.")
 @click.option("--ankle-band-deg", type=click.FloatRange(0.0, 90.0, min_open=True),
               default=5.0, show_default=True, metavar="DEG",
               help="With --vary trajectory: the prosthesis ankle within this band of the "
