@@ -420,12 +420,12 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
                    "constraints. Default: springs only, on the design's trajectory and drive.")
 @click.option("--ankle-band-deg", type=click.FloatRange(0.0, 90.0, min_open=True),
               default=5.0, show_default=True, metavar="DEG",
-              help="With --vary trajectory: the prosthesis ankle within this band of the "
-                   "target motion [deg] (assumption).")
+              help="With --vary trajectory or geometry: the prosthesis ankle within this "
+                   "band of the target motion [deg] (assumption).")
 @click.option("--work-fraction", type=click.FloatRange(0.0, 1000.0), default=1.0,
               show_default=True,
-              help="With --vary trajectory: deliver at least this share of the data's net "
-                   "ankle work per stride.")
+              help="With --vary trajectory or geometry: deliver at least this share of the "
+                   "data's net ankle work per stride.")
 @click.option("--motors", "motors_source", metavar="catalogue|design|FILE",
               help="With --vary: the motors to co-design for, each on its own: the bundled "
                    "catalogue (default when the drive varies), the design's own motor "
@@ -439,9 +439,8 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
               type=click.FloatRange(0.0, 1000.0, min_open=True),
               help="With --vary geometry: no link shorter than this [mm] (assumption).")
 @click.option("--ankle-range-deg", "ankle_range_deg", default=None, metavar="LOW,HIGH",
-              help="With --vary geometry: the ankle angles the prosthesis must reach [deg], "
-                   "+ dorsiflexion; the target motion is the data clipped to them. Default "
-                   "Table 1's reach, -9.61,-0.05.")
+              help="With --vary geometry: the ankle angles the linkage must reach over its "
+                   "stroke [deg], + dorsiflexion. Default Table 1's reach, -9.61,-0.05.")
 @click.option("--resume", is_flag=True, help="Continue from the checkpoints in --out.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @OUT_OPTION
