@@ -432,18 +432,18 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
 @click.option("--population", default=12, show_default=True, type=click.IntRange(4, 10_000),
               help="Population per variable (differential evolution's popsize).")
 @click.option("--vary", "vary_list", metavar="PARTS",
-              help="Co-design: any of spring,trajectory,drive (comma-separated), each motor "
-                   "optimised on its own; without spring, the best design with no spring (the "
-                   "fair baseline). Default: springs only, on the design's trajectory and "
-                   "drive.")
+              help="Co-design: any of spring,trajectory,drive,geometry (comma-separated), "
+                   "each motor optimised on its own; without spring, the best design with no "
+                   "spring (the fair baseline); geometry varies the linkage under the build "
+                   "constraints. Default: springs only, on the design's trajectory and drive.")
 @click.option("--ankle-band-deg", type=click.FloatRange(0.0, 90.0, min_open=True),
               default=5.0, show_default=True, metavar="DEG",
-              help="With --vary trajectory: the prosthesis ankle within this band of the "
-                   "target motion [deg] (assumption).")
+              help="With --vary trajectory or geometry: the prosthesis ankle within this "
+                   "band of the target motion [deg] (assumption).")
 @click.option("--work-fraction", type=click.FloatRange(0.0, 1000.0), default=1.0,
               show_default=True,
-              help="With --vary trajectory: deliver at least this share of the data's net "
-                   "ankle work per stride.")
+              help="With --vary trajectory or geometry: deliver at least this share of the "
+                   "data's net ankle work per stride.")
 @click.option("--trajectory-profile", type=click.Choice(["track", "seed", "design"]),
               default="track", show_default=True,
               help="With --vary trajectory: the stroke profile whose parameters vary: track "
@@ -453,6 +453,17 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
               help="With --vary: the motors to co-design for, each on its own: the bundled "
                    "catalogue (default when the drive varies), the design's own motor "
                    "(default otherwise), or the catalogue plus the rows of a CSV FILE.")
+@click.option("--envelope-mm", "envelope_mm", default="130,105", show_default=True,
+              metavar="WIDTH,HEIGHT",
+              help="With --vary geometry: the box the joints must fit over the whole stroke, "
+                   "fore-aft width and build height below the shank's end [mm] (assumption: "
+                   "Table 1's 119.1 x 94.4 mm plus about 10 %).")
+@click.option("--min-link-mm", default=25.0, show_default=True, metavar="MM",
+              type=click.FloatRange(0.0, 1000.0, min_open=True),
+              help="With --vary geometry: no link shorter than this [mm] (assumption).")
+@click.option("--ankle-range-deg", "ankle_range_deg", default=None, metavar="LOW,HIGH",
+              help="With --vary geometry: the ankle angles the linkage must reach over its "
+                   "stroke [deg], + dorsiflexion. Default Table 1's reach, -9.61,-0.05.")
 @click.option("--resume", is_flag=True, help="Continue from the checkpoints in --out.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @OUT_OPTION
@@ -463,7 +474,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
              half_width_mm: float, rms_limit: bool,
              seed: int, generations: int, population: int, vary_list: str | None,
              ankle_band_deg: float, work_fraction: float, trajectory_profile: str,
-             motors_source: str | None, resume: bool, quiet: bool, out_dir: Path) -> None:
+             motors_source: str | None, envelope_mm: str, min_link_mm: float,
+             ankle_range_deg: str | None, resume: bool, quiet: bool, out_dir: Path) -> None:
     """Optimise spring stiffness, free length and attachment points against the motor.
 
     Writes best_design.toml (for simulate/study --design), pareto.csv and pareto.png/svg,
@@ -512,10 +524,11 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     if cvar_alpha != 0.2:
         _fail(click.BadParameter("--cvar-alpha goes with --trials"))
     if vary_list is not None:
+        build = _build_limits(envelope_mm, min_link_mm, ankle_range_deg)
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,
                   (ankle_band_deg, work_fraction), trajectory_profile, (scheduler, workers),
-                  resume, quiet, out_dir)
+                  resume, quiet, out_dir, build=build)
         return
     if scheduler != "local" or workers is not None:
         _fail(click.BadParameter("--scheduler and --workers go with --trials or --vary"))
@@ -554,17 +567,41 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     _execute(out_dir, body, resumable=True, resume=resume)
 
 
+def _pair_mm(text: str, option: str, scale: float) -> tuple[float, float]:
+    """``"A,B"`` -> (A * scale, B * scale), or a one-line usage error naming ``option``."""
+    try:
+        first, second = (float(v) * scale for v in text.split(","))
+    except ValueError:
+        raise click.BadParameter(f"{option} needs two numbers A,B, got {text!r}") from None
+    return first, second
+
+
+def _build_limits(envelope_mm: str, min_link_mm: float, ankle_range_deg: str | None) -> Any:
+    """The ``--vary geometry`` build limits from the options (mm, deg at the edge)."""
+    from ankleopt.buildability import BuildLimits
+
+    width, height = _pair_mm(envelope_mm, "--envelope-mm", 1e-3)
+    fields: dict[str, Any] = {"envelope_width": width, "envelope_height": height,
+                              "min_link_length": min_link_mm * 1e-3}
+    if ankle_range_deg is not None:
+        fields["ankle_range"] = _pair_mm(ankle_range_deg, "--ankle-range-deg",
+                                         math.pi / 180.0)
+    return _run(BuildLimits, **fields)
+
+
 def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: list[str],
               mode: str, stiffness_max: float, free_length: tuple[float, float],
               half_width: float, seed: int, generations: int, motors_source: str | None,
               task: tuple[float, float], trajectory_profile: str,
               cluster: tuple[str, int | None], resume: bool, quiet: bool,
-              out_dir: Path) -> None:
-    """``optimize --vary``: the co-design of spring, trajectory and drive, per motor."""
+              out_dir: Path, *, build: Any = None) -> None:
+    """``optimize --vary``: the co-design of spring, trajectory, drive (and geometry), per
+    motor."""
     from tqdm import tqdm
 
     from ankleopt.optimize.codesign import CoDesignSettings, catalogue_motors
     from ankleopt.optimize.codesign_runner import codesign
+    from ankleopt.optimize.geometry_space import GeometrySettings
     from ankleopt.optimize.problem import SpringSlot
     from ankleopt.report.codesign import codesign_text, write_codesign
     from ankleopt.springs import SpringMode
@@ -578,8 +615,10 @@ def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: 
         slot = SpringSlot.along_links(design.geometry, pairs[0], half_width,
                                       mode=SpringMode(mode), stiffness_bounds=(0.0, stiffness_max),
                                       free_length_bounds=free_length)
+        geometry = (GeometrySettings(build=build) if build is not None and "geometry" in vary
+                    else GeometrySettings())
         settings = CoDesignSettings(vary=tuple(vary), slot=slot, task=TaskLimits(
-            ankle_band=math.radians(task[0]), work_fraction=task[1]),
+            ankle_band=math.radians(task[0]), work_fraction=task[1]), geometry=geometry,
             trajectory_profile=(None if trajectory_profile == "design"
                                 else cast(Literal["track", "seed"], trajectory_profile)))
         source = motors_source or ("catalogue" if "drive" in settings.vary else "design")

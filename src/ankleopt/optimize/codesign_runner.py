@@ -18,6 +18,7 @@ from ankleopt.drive import Motor
 from ankleopt.errors import OptimizationError
 from ankleopt.gait import GaitCycle
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings, motors_for
+from ankleopt.optimize.geometry_codesign import GeometryCoDesignProblem, geometry_violations
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.optimize.search import OptimizationResult, optimize_single
 from ankleopt.parallel import TaskPool, check_scheduler
@@ -239,7 +240,8 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
     index, motor = item
     design, settings, gait = job.design, job.settings, job.gait
     objective, generations = job.objective, job.generations
-    problem = CoDesignProblem(design, settings, motor=motor, gait=gait)
+    kind = GeometryCoDesignProblem if "geometry" in settings.vary else CoDesignProblem
+    problem = kind(design, settings, motor=motor, gait=gait)
     phase = f"motor {index + 1}: {motor.name}"
     directory = job.directory
     path = None if directory is None else directory / f"codesign_{index + 1}_{objective}.npz"
@@ -250,7 +252,7 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
 
     warm, x0, plain = None, None, None
     if "spring" in settings.vary and len(settings.vary) > 1:
-        plain = CoDesignProblem(design, replace(settings, vary=tuple(
+        plain = kind(design, replace(settings, vary=tuple(
             v for v in settings.vary if v != "spring")), motor=motor, gait=gait)
         start = None if path is None else path.with_name(path.stem + "_no_spring.npz")
 
@@ -261,8 +263,12 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
                                population=job.population, checkpoint=start,
                                resume=job.resume and start is not None and start.exists(),
                                progress=plain_tick)
-        x0 = problem.without_spring(dict(zip(plain.names, np.asarray(warm.x, dtype=float),
-                                             strict=True)))
+        known = dict(zip(plain.names, np.asarray(warm.x, dtype=float), strict=True))
+        if problem.varies_geometry:  # zero stiffness; the spring's other entries as referenced
+            x0 = np.array([known.get(name, value) for name, value in
+                           zip(problem.names, problem.reference_vector(), strict=True)])
+        else:
+            x0 = problem.without_spring(known)
     result = optimize_single(problem, objective, seed=job.seed, generations=generations,
                              population=job.population, checkpoint=path,
                              resume=job.resume and path is not None and path.exists(),
@@ -270,10 +276,18 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
     full = simulate(result.best_design, gait)
     baseline = None if warm is None else simulate(warm.best_design, gait)
     return MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                    violations=full_violations(full, problem), warm_start=warm,
+                    violations=_violations(full, problem), warm_start=warm,
                     no_spring=baseline,
                     no_spring_violations=() if baseline is None or plain is None
-                    else full_violations(baseline, plain))
+                    else _violations(baseline, plain))
+
+
+def _violations(result: SimulationResult, problem: CoDesignProblem) -> tuple[str, ...]:
+    """What a full simulation exceeds: ratings, spring limits, task and (when the geometry
+    varies) the build constraints."""
+    if isinstance(problem, GeometryCoDesignProblem):
+        return tuple(geometry_violations(result, problem))
+    return full_violations(result, problem)
 
 
 __all__ = ["CoDesign", "MotorRun", "codesign", "full_violations", "run_motor"]

@@ -5,11 +5,13 @@ It consumes a :class:`~ankleopt.optimize.codesign_runner.CoDesign`; it computes 
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 from ankleopt._version import __version__
-from ankleopt.design_file import design_to_dict, write_design
+from ankleopt.design_file import design_to_dict, geometry_to_file_dict, write_design
+from ankleopt.geometry import LinkageGeometry
 from ankleopt.io.atomic import write_json, write_text
 from ankleopt.optimize.codesign_runner import CoDesign, MotorRun
 from ankleopt.optimize.objectives import OBJECTIVES
@@ -71,6 +73,7 @@ def _row(run: MotorRun) -> dict[str, Any]:
             "violations": list(run.violations),
             "screw_lead_m": design.drive.screw.lead,
             "reduction_ratio": design.drive.reduction.ratio,
+            "geometry": geometry_to_file_dict(design.geometry),
             "variables": dict(zip(run.problem.variable_names(), map(float, run.result.x),
                                   strict=True)),
             "search_value": float(run.result.values[0]),
@@ -103,6 +106,15 @@ def codesign_summary(result: CoDesign, *, command: str = "") -> dict[str, Any]:
     }
 
 
+def geometry_text(geometry: LinkageGeometry) -> str:
+    """One line of a geometry in Table 1's units (mm, deg)."""
+    g = geometry
+    lengths = "/".join(f"{1e3 * g.link_length(k):.1f}" for k in range(1, 5))
+    return (f"L1-L4 {lengths} mm, theta1 {math.degrees(g.theta1):.1f} deg, theta3-foot "
+            f"{math.degrees(g.theta3_foot):.1f} deg, H_MS {1e3 * g.mechanism_offset:.1f} mm, "
+            f"stroke {1e3 * g.stroke_min:.1f}-{1e3 * g.stroke_max:.1f} mm")
+
+
 def codesign_text(result: CoDesign) -> str:
     """The console summary: the best motor and design, and whether it is within every rating."""
     best = result.best
@@ -125,6 +137,8 @@ def codesign_text(result: CoDesign) -> str:
                      f"({benefit['without_spring_motor']}: "
                      f"{benefit['without_spring']['electrical_energy_per_stride_J']:.4g} J, "
                      f"{benefit['without_spring']['peak_electrical_power_W']:.4g} W)")
+    if "geometry" in result.settings.vary:
+        lines.append("  its linkage: " + geometry_text(best.simulation.design.geometry))
     for run in result.runs:
         line = (f"  {run.motor.name}: {run.value(result.objective):.4g} {objective.unit}"
                 + ("" if run.feasible else f" (exceeds {'; '.join(run.violations)})"))
@@ -162,8 +176,9 @@ def _fair_baseline_sections(result: CoDesign, summary: dict[str, Any]) -> list[s
 
 
 def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") -> list[Path]:
-    """Write ``best_design.toml``, ``codesign.json``, ``comparison.png/.svg``,
-    ``explorer.html`` (at the best design) and ``report.html``; return the paths."""
+    """Write ``best_design.toml``, ``codesign.json``, ``comparison.png/.svg`` (with the
+    geometry varied also ``linkage.png/.svg``, both linkages to scale), ``explorer.html`` (at
+    the best design) and ``report.html``; return the paths."""
     out_dir = Path(out_dir)
     best = result.best
     paths = [write_design(best.simulation.design, out_dir / "best_design.toml")]
@@ -173,6 +188,13 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
                                                  best.simulation)]
     paths += save_figure(plot_comparison(cases, title="Co-designed prosthesis against the base "
                                                       "design"), out_dir, "comparison")
+    varied = "geometry" in result.settings.vary
+    if varied:  # the two linkages to the same scale, at the base design's peak load
+        from ankleopt.report.plots.mechanism import plot_mechanism_comparison
+
+        paths += save_figure(plot_mechanism_comparison(
+            [result.reference, best.simulation], ["base design", "co-designed"]),
+            out_dir, "linkage")
     rows = [[r["motor"], "yes" if r["feasible"] else "no: " + "; ".join(r["violations"]),
              f"{1e3 * r['screw_lead_m']:.2f}", f"{r['reduction_ratio']:.2f}",
              *(format(r[k], fmt) for k, (_, fmt) in COLUMNS.items())]
@@ -200,10 +222,17 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
            "limit it; widen it to search on): " + html.esc("; ".join(best.at_bounds)) + ".")
         + "</p></div>",
         explorer_link(explorer, "the co-designed prosthesis (its trajectory fixed)"),
+        *([f"<p>The best design's linkage (the geometry varied; base: "
+           f"{html.esc(geometry_text(result.design.geometry))}): "
+           f"{html.esc(geometry_text(best.simulation.design.geometry))}.</p>"]
+          if "geometry" in result.settings.vary else []),
         html.table(headings, rows),
         *_fair_baseline_sections(result, summary),
         html.figure(out_dir / "comparison.png", "The co-designed prosthesis against the base "
                                                 "design over the cycle"),
+        *([html.figure(out_dir / "linkage.png", "The base design's linkage and the "
+                                                "co-designed one, to the same scale")]
+          if varied else []),
         "<p>Files: <code>best_design.toml</code> (the whole design, motor included: "
         "<code>ankleopt simulate --design</code> reproduces these numbers), "
         "<code>codesign.json</code>, figures as PNG and SVG.</p>",
