@@ -272,3 +272,16 @@ def test_readme_population_numbers() -> None:
     margin = summary["cases"]["design"]["worst"]["rating_margin"]
     assert f"the smallest margin, {margin['min_rating_margin_pct']:.1f} %, at the " \
            f"{margin['cycle'].split('/')[0]} speed" in " ".join(text.split())
+
+
+def test_population_on_a_local_cluster_equals_the_serial_run() -> None:
+    """Each cycle one task on a real Dask LocalCluster of 2 worker processes (the cases sent
+    to each worker once): the same rows, bit for bit, in the set's order."""
+    trial_set = load_trial_set("schwartz2008", samples=200)
+    serial = run_population(trial_set)
+    cluster = run_population(trial_set, scheduler="local", workers=2)
+    assert [r["cycle"] for r in cluster.rows] == [r["cycle"] for r in serial.rows]
+    for a, b in zip(serial.rows, cluster.rows, strict=True):
+        assert a.keys() == b.keys()
+        for key, value in a.items():
+            assert value == b[key] or (value != value and b[key] != b[key]), key  # nan == nan

@@ -687,10 +687,16 @@ EXIT_SOME_TRIALS_FAILED = 4
               help="Body height [m] for the trials whose manifest entry and files state none.")
 @click.option("--samples", type=click.IntRange(32, 100_000), default=None,
               help="Samples per cycle (default: the manifest's, else 1000).")
+@click.option("--scheduler", default="local", show_default=True,
+              metavar="local|serial|ADDRESS",
+              help="Where the cycles run, one task each: an embedded Dask LocalCluster, this "
+                   "process only, or an existing Dask scheduler's address (tcp://HOST:8786).")
+@click.option("--workers", type=click.IntRange(1, 4096), default=None,
+              help="With --scheduler local: worker processes (default: the cores).")
 @OUT_OPTION
 def population(trials_source: str, design_file: Path | None, load_mode: str | None,
                body_mass: float | None, height: float | None, samples: int | None,
-               out_dir: Path) -> None:
+               scheduler: str, workers: int | None, out_dir: Path) -> None:
     """Run a design, no spring and the seed's spring over every cycle of a trial set.
 
     Writes population.csv (one row per cycle and case), the distributions as PNG and SVG,
@@ -710,7 +716,7 @@ def population(trials_source: str, design_file: Path | None, load_mode: str | No
             design = replace(design, load_mode=LoadMode(load_mode))
         trial_set = load_trial_set(trials_source, body_mass=body_mass, height=height,
                                    samples=samples)
-        result = run_population(trial_set, design)
+        result = run_population(trial_set, design, scheduler=scheduler, workers=workers)
         paths, summary = write_population(result, folder, command=_command_line())
         code = (EXIT_SOME_TRIALS_FAILED if summary["load_errors"] or summary["simulation_errors"]
                 else EXIT_OK)

@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 from typing import Any, TypeVar
 
 from ankleopt.errors import AnkleoptError
+from ankleopt.parallel import TaskPool, check_scheduler
 from ankleopt.simulation import Design, simulate
 from ankleopt.springs import Spring
 from ankleopt.study import SEED_PAIR, SEED_STIFFNESS
@@ -166,6 +167,11 @@ def evaluate_task(task: Task) -> list[dict[str, Any]]:
     return [evaluate_cycle(design, cycle, case=name) for name, design in cases]
 
 
+def _evaluate_shared(cases: Any, cycle: TrialCycle) -> list[dict[str, Any]]:
+    """:func:`evaluate_task` with the cases sent to the worker once (a pool's shared data)."""
+    return evaluate_task((cases, cycle))
+
+
 def serial_map(function: Callable[[T], R], items: Sequence[T]) -> list[R]:
     """The serial map: ``[function(item) for item in items]``."""
     return [function(item) for item in items]
@@ -223,7 +229,8 @@ class PopulationResult:
 
 
 def run_population(trial_set: TrialSet, design: Design | None = None, *,
-                   mapper: Mapper[Task, list[dict[str, Any]]] | None = None
+                   mapper: Mapper[Task, list[dict[str, Any]]] | None = None,
+                   scheduler: str | None = "serial", workers: int | None = None
                    ) -> PopulationResult:
     """Simulate every cycle of ``trial_set`` for each case (see the module docstring).
 
@@ -235,7 +242,14 @@ def run_population(trial_set: TrialSet, design: Design | None = None, *,
         Default: the bundled defaults (no spring: then the cases are no spring and seed).
     mapper : callable, optional
         ``mapper(function, tasks) -> results``, in order (one task per cycle: :data:`Task`,
-        :func:`evaluate_task`); default :func:`serial_map`.
+        :func:`evaluate_task`); default: by ``scheduler``.
+    scheduler : str, optional
+        Without ``mapper``: ``"serial"`` (default, :func:`serial_map`), ``"local"`` (an
+        embedded Dask LocalCluster) or a scheduler's address (:class:`ankleopt.parallel.TaskPool`):
+        the cases are sent to every worker once, each cycle is one task, and the rows come back
+        in the set's order, the same bit for bit as the serial run's.
+    workers : int, optional
+        Worker processes of the local cluster (default: the cores).
 
     Returns
     -------
@@ -244,7 +258,12 @@ def run_population(trial_set: TrialSet, design: Design | None = None, *,
     design = design or Design()
     cases = case_designs(design)
     tasks: list[Task] = [(cases, cycle) for cycle in trial_set.cycles]
-    results = (mapper or serial_map)(evaluate_task, tasks)
+    results: Sequence[list[dict[str, Any]]]
+    if mapper is None and check_scheduler(scheduler) != "serial" and len(tasks) > 1:
+        with TaskPool(scheduler, workers=workers) as pool:
+            results = pool.map(_evaluate_shared, trial_set.cycles, pool.share(cases))
+    else:
+        results = (mapper or serial_map)(evaluate_task, tasks)
     if len(results) != len(tasks):
         raise AnkleoptError(f"the map returned {len(results)} results for {len(tasks)} tasks")
     rows = [row for result in results for row in result]
