@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ankleopt import LinkageGeometry
 from ankleopt.cli import main
@@ -314,3 +316,44 @@ def test_readme_margin_numbers_match_a_fresh_run(margins):
     assert f"peak forces of {listed('peak_abs_actuator_force_N', 1)} N," in words
     assert f"{listed('electrical_energy_per_stride_J', 2)} J per stride" in words
     assert f"peak currents of {listed('peak_motor_current_A', 2)} A" in words
+
+
+@settings(max_examples=12, deadline=None)
+@given(offset=st.floats(-0.08, 0.08), harmonics=st.lists(st.floats(-0.15, 0.15), min_size=6,
+                                                        max_size=6))
+def test_property_no_trajectory_within_the_band_beats_the_work_bound(offset, harmonics):
+    """ankle_work_bound against real trajectories: any tracking trajectory (random offset and
+    harmonics) whose ankle stays within the band delivers at most the bound against the ground
+    wrench (the simulation's own net_ankle_work_from_ground_wrench_J); the bound grows with
+    the band."""
+    import math
+
+    from ankleopt.simulation import Design, StrokeSpec, simulate
+    from ankleopt.task import ankle_work_bound
+
+    a = harmonics
+    spec = StrokeSpec(profile="track", ankle_offset=offset, ankle_cos1=a[0], ankle_sin1=a[1],
+                      ankle_cos2=a[2], ankle_sin2=a[3], ankle_cos3=a[4], ankle_sin3=a[5])
+    result = simulate(Design(stroke=spec))
+    summary = result.summary()
+    band = summary["ankle_band_worst_deviation_rad"]  # the smallest band it meets
+    bound = ankle_work_bound(result, band * (1 + 1e-9))
+    assert summary["net_ankle_work_from_ground_wrench_J"] <= bound + 1e-2
+    assert ankle_work_bound(result, band + math.radians(2.0)) >= bound
+
+
+def test_work_bound_of_the_bundled_task():
+    """The default task (5 deg band, 6 mm from the singular end: 1.2 mm less stroke than
+    Table 1's) can deliver far more than the data's net ankle work, so a trajectory family that
+    cannot is the family's limit (docs/model.md); a band no stroke can meet is -inf."""
+    import math
+
+    from ankleopt.simulation import Design, simulate
+    from ankleopt.task import ankle_work_bound
+
+    result = simulate(Design())
+    bound = ankle_work_bound(result, math.radians(5.0), long_margin=0.0012)
+    data = result.summary()["data_net_ankle_work_J"]
+    assert bound > 10 * data > 0
+    assert round(bound, 1) == 18.3  # the number docs/model.md quotes
+    assert ankle_work_bound(result, 1e-6) == -math.inf

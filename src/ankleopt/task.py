@@ -57,6 +57,7 @@ __all__ = [
     "TaskLimits",
     "ankle_band_constraint",
     "ankle_target",
+    "ankle_work_bound",
     "ankle_work_constraint",
     "data_ankle_work",
     "delivered_ankle_work",
@@ -443,6 +444,71 @@ def _ground_power(result: SimulatedCycle) -> Array:
                                      -g.ankle_moment * in_stance,
                                      result.design.reference_point())
 
+
+
+def ankle_work_bound(result: SimulatedCycle, band: float = DEFAULT_ANKLE_BAND, *,
+                     long_margin: float = 0.0, short_margin: float = 0.0,
+                     strokes: int = 400) -> float:
+    """An upper bound on the net work per stride any trajectory within ``band`` of the target
+    can deliver against the ground wrench [J] (quasi-static: the links' inertia left out).
+
+    The ground wrench's power on the foot relative to the shank is ``g(s, t) ds/dt``
+    (:func:`ground_wrench_ankle_power` at unit stroke velocity; the shank's motion, from the
+    hip and knee, does not depend on the stroke). With ``Phi(s, t) = int g ds``, a periodic
+    stroke ``s(t)`` delivers ``oint g ds/dt dt = -oint d(Phi)/dt(s(t), t) dt``, so no
+    trajectory within the band delivers more than ``-oint min_s d(Phi)/dt dt``, the minimum
+    over the strokes ``s`` whose ankle angle is within ``band`` of the target
+    (:func:`ankle_target`) and inside ``[stroke_min + short_margin, stroke_max -
+    long_margin]``. A trajectory that jumps to that stroke at every instant attains it; a
+    smooth one cannot quite. It tells whether a task is impossible for a linkage or only for a
+    family of trajectories.
+
+    Parameters
+    ----------
+    result : SimulatedCycle
+        Any simulation of the design on the gait (its stroke is not used), stance mode.
+    band : float
+        Half-width of the ankle band [rad], > 0.
+    long_margin, short_margin : float
+        Distance kept from the stroke's ends [m], >= 0.
+    strokes : int
+        Strokes sampled over the range (>= 50; the integral in ``s`` is by the trapezoid rule).
+
+    Returns
+    -------
+    float
+        [J]; ``-inf`` if at some instant no stroke is within the band.
+    """
+    from ankleopt.kinematics import solve_kinematics
+
+    if not band > 0.0:
+        raise DesignError(f"the ankle band must be > 0 rad, got {band!r}")
+    if strokes < 50:
+        raise DesignError(f"strokes = {strokes} must be >= 50")
+    g, geometry = result.gait, result.motion.kinematics.geometry
+    n = g.samples
+    s = np.linspace(geometry.stroke_min, geometry.stroke_max, strokes)
+    grid = np.repeat(s, n)
+    kinematics = solve_kinematics(geometry, grid, np.ones_like(grid), np.zeros_like(grid))
+    in_stance = g.stance.astype(float) if result.design.load_mode == "stance" else np.zeros(n)
+    power = ground_wrench_ankle_power(
+        kinematics, np.tile(result.motion["shank"].angle, strokes),
+        np.tile(g.ground_reaction_force * in_stance[:, None], (strokes, 1)),
+        np.tile(-g.ankle_moment * in_stance, strokes), result.design.reference_point())
+    power = power.reshape(strokes, n)  # g(s, t) [N]: power per unit stroke velocity
+    phi = np.concatenate([np.zeros((1, n)), np.cumsum(0.5 * (power[1:] + power[:-1])
+                                                      * np.diff(s)[:, None], axis=0)])
+    frequency = np.fft.rfftfreq(n, d=g.period / n)  # [Hz]
+    rate = np.fft.irfft(np.fft.rfft(phi, axis=1) * (2j * np.pi * frequency), n, axis=1)
+    target, _, _ = ankle_target(g.ankle_angle, geometry)
+    angle = ankle_angle_from_stroke(geometry, s)
+    allowed = ((np.abs(angle[:, None] - target[None, :]) <= band)
+               & (s[:, None] >= geometry.stroke_min + short_margin)
+               & (s[:, None] <= geometry.stroke_max - long_margin))
+    if not np.all(allowed.any(axis=0)):
+        return -math.inf
+    best = np.min(np.where(allowed, rate, np.inf), axis=0)
+    return float(-np.mean(best) * g.period)
 
 def task_constraints(result: SimulatedCycle, limits: TaskLimits | None = None
                      ) -> dict[str, TaskConstraint]:
