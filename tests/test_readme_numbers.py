@@ -72,7 +72,7 @@ def _codesign_summary(tmp_path_factory, mode: str, generations: int) -> dict:
 
 
 def _check_codesign_row(summary: dict, row: list[str], *, fair_baseline: bool) -> None:
-    spring, motor, lead, ratio, energy, power, force, rms, feasible = row
+    _, motor, lead, ratio, energy, power, force, rms, feasible = row
     motors = summary["motors"]
     if fair_baseline:  # the same search without the spring, which the spring run prints
         benefit = summary["spring_benefit"]
@@ -184,6 +184,7 @@ def _geometry_rows():
 
 
 @pytest.mark.slow
+@pytest.mark.long
 @pytest.mark.parametrize("row", _geometry_rows(), ids=lambda r: r[0].split("`")[1])
 def test_geometry_codesign_table(tmp_path, row):
     """The geometry co-design's rows (Table 1's linkage, the linkage optimised) are what the

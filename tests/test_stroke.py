@@ -21,7 +21,7 @@ from ankleopt.stroke import (
     stroke_profile_from_file,
     tracking_stroke_profile,
 )
-from ankleopt.stroke.profiles import _smooth_saturation
+from ankleopt.stroke.tracking import _smooth_saturation
 
 FIXTURE_OK = settings(suppress_health_check=[HealthCheck.function_scoped_fixture])
 

@@ -43,6 +43,9 @@ R = TypeVar("R")
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_NO_FEASIBLE_DESIGN = 3
+#: Some trials of a trial set could not be loaded or some cycles not simulated: the others'
+#: results are written and every error is named (README, "Trial sets and populations").
+EXIT_SOME_TRIALS_FAILED = 4
 EXIT_INTERRUPTED = 130
 
 
@@ -212,7 +215,6 @@ def gait(file: Path | None, forces: Path | None, moments: Path | None, side: str
     marked); with --cycle all, one of each per cycle. Defaults used where the data are
     silent are printed as notes.
     """
-    import math
 
     from ankleopt.report.gait import gait_text, write_gait
     from ankleopt.simulation import GaitSource
@@ -524,6 +526,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     if cvar_alpha != 0.2:
         _fail(click.BadParameter("--cvar-alpha goes with --trials"))
     if vary_list is not None:
+        from ankleopt.cli_codesign import _build_limits, _codesign
+
         build = _build_limits(envelope_mm, min_link_mm, ankle_range_deg)
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,
@@ -567,163 +571,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     _execute(out_dir, body, resumable=True, resume=resume)
 
 
-def _pair_mm(text: str, option: str, scale: float) -> tuple[float, float]:
-    """``"A,B"`` -> (A * scale, B * scale), or a one-line usage error naming ``option``."""
-    try:
-        first, second = (float(v) * scale for v in text.split(","))
-    except ValueError:
-        raise click.BadParameter(f"{option} needs two numbers A,B, got {text!r}") from None
-    return first, second
-
-
-def _build_limits(envelope_mm: str, min_link_mm: float, ankle_range_deg: str | None) -> Any:
-    """The ``--vary geometry`` build limits from the options (mm, deg at the edge)."""
-    from ankleopt.buildability import BuildLimits
-
-    width, height = _pair_mm(envelope_mm, "--envelope-mm", 1e-3)
-    fields: dict[str, Any] = {"envelope_width": width, "envelope_height": height,
-                              "min_link_length": min_link_mm * 1e-3}
-    if ankle_range_deg is not None:
-        fields["ankle_range"] = _pair_mm(ankle_range_deg, "--ankle-range-deg",
-                                         math.pi / 180.0)
-    return _run(BuildLimits, **fields)
-
-
-def _codesign(design_file: Path | None, objective: str, vary: list[str], pairs: list[str],
-              mode: str, stiffness_max: float, free_length: tuple[float, float],
-              half_width: float, seed: int, generations: int, motors_source: str | None,
-              task: tuple[float, float], trajectory_profile: str,
-              cluster: tuple[str, int | None], resume: bool, quiet: bool,
-              out_dir: Path, *, build: Any = None) -> None:
-    """``optimize --vary``: the co-design of spring, trajectory, drive (and geometry), per
-    motor."""
-    from tqdm import tqdm
-
-    from ankleopt.optimize.codesign import CoDesignSettings, catalogue_motors
-    from ankleopt.optimize.codesign_runner import codesign
-    from ankleopt.optimize.geometry_space import GeometrySettings
-    from ankleopt.optimize.problem import SpringSlot
-    from ankleopt.report.codesign import codesign_text, write_codesign
-    from ankleopt.springs import SpringMode
-    from ankleopt.task import TaskLimits
-
-    if len(pairs) != 1:
-        _fail(click.BadParameter("--vary designs one spring: give one pair, e.g. --pairs 3-4"))
-
-    def body(folder: Path) -> Outcome:
-        design = _design(design_file)
-        slot = SpringSlot.along_links(design.geometry, pairs[0], half_width,
-                                      mode=SpringMode(mode), stiffness_bounds=(0.0, stiffness_max),
-                                      free_length_bounds=free_length)
-        geometry = (GeometrySettings(build=build) if build is not None and "geometry" in vary
-                    else GeometrySettings())
-        settings = CoDesignSettings(vary=tuple(vary), slot=slot, task=TaskLimits(
-            ankle_band=math.radians(task[0]), work_fraction=task[1]), geometry=geometry,
-            trajectory_profile=(None if trajectory_profile == "design"
-                                else cast(Literal["track", "seed"], trajectory_profile)))
-        source = motors_source or ("catalogue" if "drive" in settings.vary else "design")
-        motors = (None if source == "design" else
-                  catalogue_motors(None if source == "catalogue" else source))
-        with tqdm(desc="co-design", unit="gen", disable=_progress_disabled(quiet),
-                  leave=False) as bar:
-            def tick(phase: str, generation: int, total: int) -> None:
-                bar.set_postfix_str(phase)
-                bar.update(1)
-
-            result = codesign(design, settings, objective=objective, motors=motors, seed=seed,
-                              generations=generations, checkpoint_dir=folder / "checkpoints",
-                              resume=resume, progress=tick, scheduler=cluster[0],
-                              workers=cluster[1])
-        paths = write_codesign(result, folder, command=_command_line())
-        code = EXIT_OK if result.feasible else EXIT_NO_FEASIBLE_DESIGN
-        return Outcome(codesign_text(result), paths, exit_code=code, list_paths=False)
-
-    _execute(out_dir, body, resumable=True, resume=resume)
-
-
-@main.command()
-@DESIGN_OPTION
-@click.option("--motors", "motors_file", type=click.Path(dir_okay=False, path_type=Path),
-              help="A motor CSV (the catalogue's columns) whose rows the page offers besides "
-                   "the design's motor and the bundled catalogue.")
-@OUT_OPTION
-def explore(design_file: Path | None, motors_file: Path | None, out_dir: Path) -> None:
-    """Design by hand in the browser: write explorer.html, opened at the design.
-
-    One self-contained page (no server, works offline): choose the spring's pair and kind,
-    its stiffness, free length or preload, clutch window or exponent, drag its attachment
-    points on the linkage drawn to scale, set the screw lead, belt ratio and motor; the force,
-    power and current curves, the energy per stride and every rating's margin follow at once,
-    exactly (the engine's laws, in the page). A button downloads the design file for
-    simulate --design. The geometry and stroke trajectory are the design's own.
-    """
-    from ankleopt.optimize.explore import explorer_data
-    from ankleopt.report.explorer import explorer_text, write_explorer_page
-
-    def body(folder: Path) -> Outcome:
-        data = explorer_data(_design(design_file), extra_motors=motors_file)
-        path = write_explorer_page(folder, data)
-        return Outcome(explorer_text(path, data), [path])
-
-    _execute(out_dir, body)
-
-
-#: ``population``'s exit code when some trials could not be loaded or some cycles not
-#: simulated: the others' results are written and every error is named (README, "Trial sets
-#: and populations").
-EXIT_SOME_TRIALS_FAILED = 4
-
-
-@main.command()
-@click.option("--trials", "trials_source", required=True, metavar="SOURCE",
-              help="The trial set: a manifest (.toml or .csv), a folder, a glob in quotes "
-                   "('data/*.csv') or a bundled set (schwartz2008, subject01).")
-@DESIGN_OPTION
-@click.option("--load-mode", type=click.Choice(["stance", "free-swing"]), default=None,
-              help="Override the design's load mode (default: the design's, stance).")
-@click.option("--body-mass", type=click.FloatRange(10.0, 300.0), metavar="KG",
-              help="Body mass [kg] for the trials whose manifest entry and files state none.")
-@click.option("--height", type=click.FloatRange(0.5, 2.5), metavar="M",
-              help="Body height [m] for the trials whose manifest entry and files state none.")
-@click.option("--samples", type=click.IntRange(32, 100_000), default=None,
-              help="Samples per cycle (default: the manifest's, else 1000).")
-@click.option("--scheduler", default="local", show_default=True,
-              metavar="local|serial|ADDRESS",
-              help="Where the cycles run, one task each: an embedded Dask LocalCluster, this "
-                   "process only, or an existing Dask scheduler's address (tcp://HOST:8786).")
-@click.option("--workers", type=click.IntRange(1, 4096), default=None,
-              help="With --scheduler local: worker processes (default: the cores).")
-@OUT_OPTION
-def population(trials_source: str, design_file: Path | None, load_mode: str | None,
-               body_mass: float | None, height: float | None, samples: int | None,
-               scheduler: str, workers: int | None, out_dir: Path) -> None:
-    """Run a design, no spring and the seed's spring over every cycle of a trial set.
-
-    Writes population.csv (one row per cycle and case), the distributions as PNG and SVG,
-    summary.json and report.html. Exit code 4 when some trials could not be loaded or some
-    cycles not simulated (the rest are written; every error is named); 2 when none loads.
-    """
-    from dataclasses import replace
-
-    from ankleopt.population import run_population
-    from ankleopt.report.population import population_text, write_population
-    from ankleopt.simulation import LoadMode
-    from ankleopt.trials import load_trial_set
-
-    def body(folder: Path) -> Outcome:
-        design = _design(design_file)
-        if load_mode is not None:
-            design = replace(design, load_mode=LoadMode(load_mode))
-        trial_set = load_trial_set(trials_source, body_mass=body_mass, height=height,
-                                   samples=samples)
-        result = run_population(trial_set, design, scheduler=scheduler, workers=workers)
-        paths, summary = write_population(result, folder, command=_command_line())
-        code = (EXIT_SOME_TRIALS_FAILED if summary["load_errors"] or summary["simulation_errors"]
-                else EXIT_OK)
-        return Outcome(population_text(result, summary), paths, exit_code=code)
-
-    _execute(out_dir, body)
-
+# the commands defined in their own modules register themselves on ``main`` when imported
+from ankleopt import cli_explore, cli_population  # noqa: E402, F401
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -22,7 +22,8 @@ angle and the ball-screw length (stroke). Hip and knee come from the gait data
 All results are :class:`StrokeProfile` objects with stroke [m], stroke velocity [m/s] and
 stroke acceleration [m/s^2] on the gait's grid, exactly consistent with each other.
 
-The package: :mod:`~ankleopt.stroke.profiles` (the profiles) and
+The package: :mod:`~ankleopt.stroke.profiles` (the profiles),
+:mod:`~ankleopt.stroke.tracking` (the tracking profile, also batched over many trajectories) and
 :mod:`~ankleopt.stroke.parameters` (their parameters as design variables). Every name is
 importable from here.
 """
@@ -49,8 +50,8 @@ from ankleopt.stroke.profiles import (
     peak_dorsiflexion_fraction,
     seed_stroke_profile,
     stroke_profile_from_file,
-    tracking_stroke_profile,
 )
+from ankleopt.stroke.tracking import TrackingStrokes, tracking_stroke_profile, tracking_strokes
 
 __all__ = [
     "DEFAULT_MINIMUM_DELAY",
@@ -59,6 +60,7 @@ __all__ = [
     "HARMONICS",
     "TRAJECTORY_PARAMETERS",
     "StrokeProfile",
+    "TrackingStrokes",
     "Trajectories",
     "TrajectoryParameter",
     "TrajectorySpec",
@@ -72,5 +74,6 @@ __all__ = [
     "spec_with",
     "stroke_profile_from_file",
     "tracking_stroke_profile",
+    "tracking_strokes",
     "trajectory_variables",
 ]

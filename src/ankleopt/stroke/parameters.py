@@ -18,9 +18,8 @@ from ankleopt.stroke.profiles import (
     StrokeProfile,
     peak_dorsiflexion_fraction,
     seed_stroke_profile,
-    tracking_stroke_profile,
-    tracking_strokes,
 )
+from ankleopt.stroke.tracking import tracking_stroke_profile, tracking_strokes
 
 # --------------------------------------------------------------------------------------------
 # (d) the trajectory as a design element: named, bounded parameters
@@ -218,7 +217,7 @@ def parametric_strokes(spec: TrajectorySpec, names: Sequence[str], values: np.nd
     generation): row i is ``parametric_profile(spec_with(spec, values[i], names), ...)``.
 
     The tracking profile is built for all rows in one vectorised call
-    (:func:`~ankleopt.stroke.profiles.tracking_strokes`); the seed profile row by row.
+    (:func:`~ankleopt.stroke.tracking.tracking_strokes`); the seed profile row by row.
 
     Parameters
     ----------
