@@ -168,3 +168,22 @@ def test_a_spring_attachment_past_its_shortened_link_is_violated(problem):
     evaluation = problem.evaluate(np.stack([x, inside]))
     assert evaluation.constraints["spring_attachment"][0] == pytest.approx(0.25, rel=1e-12)
     assert evaluation.constraints["spring_attachment"][1] < 0
+
+
+def test_the_geometry_search_starts_from_the_base_linkage_optimum():
+    """With the linkage varied, the co-design on the base linkage runs first and its optimum
+    (a candidate of the geometry search too) seeds the geometry search: the geometry optimum
+    never ends worse on the search grid than the base linkage's, with and without spring."""
+    from ankleopt import Design
+    from ankleopt.optimize.codesign import CoDesignSettings
+    from ankleopt.optimize.codesign_runner import codesign
+
+    kwargs = {"generations": 2, "population": 4, "seed": 2}
+    geometry = codesign(Design(), CoDesignSettings(vary=("geometry", "spring", "trajectory",
+                                                         "drive"), samples=48), **kwargs)
+    fixed = codesign(Design(), CoDesignSettings(vary=("spring", "trajectory", "drive"),
+                                                samples=48), **kwargs)
+    g, f = geometry.runs[0], fixed.runs[0]
+    assert g.result.history[-1] <= f.result.history[-1] * (1 + 1e-12)
+    assert g.warm_start is not None and f.warm_start is not None
+    assert g.warm_start.history[-1] <= f.warm_start.history[-1] * (1 + 1e-12)

@@ -240,6 +240,8 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
     index, motor = item
     design, settings, gait = job.design, job.settings, job.gait
     objective, generations = job.objective, job.generations
+    if "geometry" in settings.vary:
+        return _run_motor_geometry(job, item, progress)
     kind = GeometryCoDesignProblem if "geometry" in settings.vary else CoDesignProblem
     problem = kind(design, settings, motor=motor, gait=gait)
     phase = f"motor {index + 1}: {motor.name}"
@@ -278,6 +280,54 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
     return MotorRun(motor=motor, problem=problem, result=result, simulation=full,
                     violations=_violations(full, problem), warm_start=warm,
                     no_spring=baseline,
+                    no_spring_violations=() if baseline is None or plain is None
+                    else _violations(baseline, plain))
+
+
+def _run_motor_geometry(job: _MotorJob, item: tuple[int, Motor],
+                        progress: Progress | None = None) -> MotorRun:
+    """The co-design of one motor with the linkage varied, seeded by the same co-design on the
+    base design's linkage: that search runs first (with its own fair baseline), and its optima
+    — on the base linkage, a candidate of the geometry search too — start the geometry searches
+    with and without the spring, so neither ends worse on the search grid than the linkage it
+    started from."""
+    index, motor = item
+    design, settings, gait = job.design, job.settings, job.gait
+    fixed = run_motor(replace(job, settings=replace(settings, vary=tuple(
+        v for v in settings.vary if v != "geometry"))), item, progress)
+    phase = f"motor {index + 1}: {motor.name} (linkage varied)"
+    directory = job.directory
+    path = (None if directory is None
+            else directory / f"codesign_{index + 1}_{job.objective}_geometry.npz")
+
+    def tick(generation: int, best: float) -> None:
+        if progress is not None:
+            progress(phase, generation, job.generations)
+
+    def search(problem: GeometryCoDesignProblem, start: OptimizationResult,
+               checkpoint: Path | None) -> OptimizationResult:
+        known = dict(zip(start.problem.variable_names(), np.asarray(start.x, dtype=float),
+                         strict=True))
+        x0 = np.array([known.get(name, value) for name, value in
+                       zip(problem.names, problem.reference_vector(), strict=True)])
+        return optimize_single(problem, job.objective, seed=job.seed,
+                               generations=job.generations, population=job.population,
+                               checkpoint=checkpoint,
+                               resume=job.resume and checkpoint is not None
+                               and checkpoint.exists(), progress=tick, x0=x0)
+
+    problem = GeometryCoDesignProblem(design, settings, motor=motor, gait=gait)
+    result = search(problem, fixed.result, path)
+    full = simulate(result.best_design, gait)
+    warm, baseline, plain = None, None, None
+    if fixed.warm_start is not None:
+        plain = GeometryCoDesignProblem(design, replace(settings, vary=tuple(
+            v for v in settings.vary if v != "spring")), motor=motor, gait=gait)
+        warm = search(plain, fixed.warm_start,
+                      None if path is None else path.with_name(path.stem + "_no_spring.npz"))
+        baseline = simulate(warm.best_design, gait)
+    return MotorRun(motor=motor, problem=problem, result=result, simulation=full,
+                    violations=_violations(full, problem), warm_start=warm, no_spring=baseline,
                     no_spring_violations=() if baseline is None or plain is None
                     else _violations(baseline, plain))
 
