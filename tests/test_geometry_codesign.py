@@ -187,3 +187,23 @@ def test_the_geometry_search_starts_from_the_base_linkage_optimum():
     assert g.result.history[-1] <= f.result.history[-1] * (1 + 1e-12)
     assert g.warm_start is not None and f.warm_start is not None
     assert g.warm_start.history[-1] <= f.warm_start.history[-1] * (1 + 1e-12)
+
+
+def test_geometry_codesign_over_a_trial_set():
+    """--trials with --vary geometry: each cycle's problem varies the linkage, and the full
+    check on every cycle includes the build constraints (design_violations)."""
+    from ankleopt import Design
+    from ankleopt.optimize.codesign import CoDesignSettings
+    from ankleopt.optimize.geometry_codesign import GeometryCoDesignProblem
+    from ankleopt.optimize.robust_runner import (
+        RobustSettings,
+        load_trial_cycles,
+        robust_codesign,
+    )
+
+    trials = load_trial_cycles("subject01", Design())
+    result = robust_codesign(Design(), CoDesignSettings(vary=("geometry", "drive"), samples=48),
+                             trials, RobustSettings(scheduler="serial"), generations=2,
+                             population=4)
+    assert all(isinstance(p, GeometryCoDesignProblem) for p in result.best.problem.problems)
+    assert len(result.robust_cycles.exceeded) == len(trials.gaits) == 2

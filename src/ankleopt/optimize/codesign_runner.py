@@ -278,10 +278,10 @@ def run_motor(job: _MotorJob, item: tuple[int, Motor], progress: Progress | None
     full = simulate(result.best_design, gait)
     baseline = None if warm is None else simulate(warm.best_design, gait)
     return MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                    violations=_violations(full, problem), warm_start=warm,
+                    violations=design_violations(full, problem), warm_start=warm,
                     no_spring=baseline,
                     no_spring_violations=() if baseline is None or plain is None
-                    else _violations(baseline, plain))
+                    else design_violations(baseline, plain))
 
 
 def _run_motor_geometry(job: _MotorJob, item: tuple[int, Motor],
@@ -327,12 +327,13 @@ def _run_motor_geometry(job: _MotorJob, item: tuple[int, Motor],
                       None if path is None else path.with_name(path.stem + "_no_spring.npz"))
         baseline = simulate(warm.best_design, gait)
     return MotorRun(motor=motor, problem=problem, result=result, simulation=full,
-                    violations=_violations(full, problem), warm_start=warm, no_spring=baseline,
+                    violations=design_violations(full, problem), warm_start=warm,
+                    no_spring=baseline,
                     no_spring_violations=() if baseline is None or plain is None
-                    else _violations(baseline, plain))
+                    else design_violations(baseline, plain))
 
 
-def _violations(result: SimulationResult, problem: CoDesignProblem) -> tuple[str, ...]:
+def design_violations(result: SimulationResult, problem: CoDesignProblem) -> tuple[str, ...]:
     """What a full simulation exceeds: ratings, spring limits, task and (when the geometry
     varies) the build constraints."""
     if isinstance(problem, GeometryCoDesignProblem):
@@ -340,4 +341,5 @@ def _violations(result: SimulationResult, problem: CoDesignProblem) -> tuple[str
     return full_violations(result, problem)
 
 
-__all__ = ["CoDesign", "MotorRun", "codesign", "full_violations", "run_motor"]
+__all__ = ["CoDesign", "MotorRun", "codesign", "design_violations", "full_violations",
+           "run_motor"]

@@ -150,14 +150,14 @@ class CycleNumbers:
 def simulate_task(gaits: Sequence[GaitCycle], item: tuple[Design, slice, Any]
                   ) -> list[tuple[dict[str, float], tuple[str, ...]]]:
     """One task: a design simulated in full on a group of cycles (the workers import it)."""
-    from ankleopt.optimize.codesign_runner import full_violations
+    from ankleopt.optimize.codesign_runner import design_violations
 
     design, group, problem = item
     out = []
     for gait in gaits[group]:
         result = simulate(design, gait)
         summary = result.summary()
-        exceeded = (full_violations(result, problem) if problem is not None
+        exceeded = (design_violations(result, problem) if problem is not None
                     else tuple(summary["motor_limits_exceeded"]))
         out.append(({key: float(summary[key]) for key in CYCLE_KEYS}, tuple(exceeded)))
     return out
@@ -364,6 +364,10 @@ def robust_codesign(design: Design | None = None, settings: CoDesignSettings | N
         candidates = []
         for index, motor in enumerate(motors_for(design, motors)):
             def build(gait: GaitCycle, motor: Motor = motor) -> SearchProblem:
+                if "geometry" in settings.vary:  # the linkage varied: its own problem class
+                    from ankleopt.optimize.geometry_codesign import GeometryCoDesignProblem
+
+                    return GeometryCoDesignProblem(design, settings, motor=motor, gait=gait)
                 return CoDesignProblem(design, settings, motor=motor, gait=gait)
 
             candidates.append(_search(
