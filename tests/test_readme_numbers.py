@@ -191,9 +191,8 @@ def test_geometry_codesign_table(tmp_path, row):
     commands print now; the optimised row's linkage is the README's sentence below the table."""
     linkage, motor, lead, ratio, energy, power, force, rms, feasible = row
     vary = ("geometry," if linkage.startswith("optimised") else "") + "spring,trajectory,drive"
-    band = "5" if "±5°" in linkage else "7"
-    result = CliRunner().invoke(main, ["optimize", "--quiet", "--vary", vary,
-                                       "--ankle-band-deg", band, "--out", str(tmp_path)])
+    result = CliRunner().invoke(main, ["optimize", "--quiet", "--vary", vary, "--out",
+                                       str(tmp_path)])
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "codesign.json").read_text())
     best = next(m for m in summary["motors"] if m["motor"] == summary["best"]["motor"])
