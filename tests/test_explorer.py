@@ -164,3 +164,36 @@ def test_a_missing_browser_skips_the_browser_tests_but_fails_them_under_ci(monke
     monkeypatch.setenv("CI", "false")
     with pytest.raises(pytest.skip.Exception, match="chromium"):
         browser.require_browser()
+
+
+def test_explore_on_a_trial_cycle(tmp_path):
+    """explore --trials --cycle: the page is built on that cycle of the set, exactly: its
+    numbers are simulate's on the cycle as the set loads it, and the design it stands for
+    (the one the download button writes) carries that cycle's own gait source."""
+    from dataclasses import replace
+
+    from click.testing import CliRunner
+
+    from ankleopt import Design, simulate
+    from ankleopt.cli import main
+    from ankleopt.optimize.explore import explorer_data
+    from ankleopt.trials import load_trial_set
+
+    trial_set = load_trial_set("schwartz2008")
+    label = "fast/right/cycle0"
+    design = replace(Design(), gait=trial_set.gait_source(label))
+    data = explorer_data(design)
+    on_cycle = simulate(Design(), trial_set.cycle(label).gait).summary()
+    assert data["reference"]["electrical_energy_per_stride_J"] == pytest.approx(
+        on_cycle["electrical_energy_per_stride_J"], rel=1e-12)
+    out = tmp_path / "ex"
+    result = CliRunner().invoke(main, ["explore", "--trials", "schwartz2008", "--cycle", label,
+                                       "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert f"{on_cycle['electrical_energy_per_stride_J']:.2f} J per stride" in result.output
+    bad = CliRunner().invoke(main, ["explore", "--trials", "schwartz2008", "--cycle", "nope",
+                                    "--out", str(tmp_path / "bad")])
+    assert bad.exit_code == 2 and "no cycle 'nope'" in bad.output and "very_slow" in bad.output
+    lone = CliRunner().invoke(main, ["explore", "--cycle", label, "--out",
+                                     str(tmp_path / "lone")])
+    assert lone.exit_code == 2 and "--cycle goes with --trials" in lone.output

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 from ankleopt.errors import DesignError
@@ -158,3 +158,20 @@ class TrialSet:
             if c.label == label:
                 return c
         raise KeyError(f"no cycle {label!r} in {self.source}; cycles: {', '.join(self.labels)}")
+
+    def gait_source(self, label: str) -> GaitSource:
+        """The gait source that loads cycle ``label`` alone (its trial's files and options,
+        that side and that cycle): a design with it simulates exactly that cycle, and a
+        design file with it is self-contained.
+
+        Raises
+        ------
+        KeyError
+            An unknown label, or a set that does not record its trials' sources.
+        """
+        cycle = self.cycle(label)
+        for spec in self.trials:
+            if spec.label == cycle.trial:
+                return replace(spec.source, side=cycle.side, cycle=cycle.cycle)
+        raise KeyError(f"the set {self.source} does not record the source of trial "
+                       f"{cycle.trial!r}")
