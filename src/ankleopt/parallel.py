@@ -119,6 +119,22 @@ def _sigint_deferred() -> Iterator[None]:
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
+@contextmanager
+def _sigint_held() -> Iterator[None]:
+    """SIGINT blocked in this (the main) thread while the block runs and delivered as soon as
+    it ends: a Ctrl-C while the Dask client works on its event loop would otherwise be caught
+    there and lost (seen under load: the run went on to its end)."""
+    if (threading.current_thread() is not threading.main_thread()
+            or not hasattr(signal, "pthread_sigmask")):
+        yield
+        return
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+
+
 def _ignore_interrupts_plugin() -> Any:
     """A worker plugin that ignores SIGINT in every worker, also one its nanny restarts."""
     from distributed.diagnostics.plugin import WorkerPlugin
@@ -267,11 +283,16 @@ class TaskPool:
     def _submit(self, fn: Callable[[Any, T], R], items: list[T],
                 shared: Shared[Any] | None) -> list[R]:
         data = None if shared is None else shared.value
-        futures = [self._client.submit(fn, data, item, pure=False, retries=self.retries)
-                   for item in items]
+        futures: list[Any] = []
         try:
+            with _sigint_held():  # an interrupt while the client submits (or gathers, below)
+                futures += [self._client.submit(fn, data, item, pure=False,  # would be lost in
+                                                retries=self.retries)  # its event loop: it
+                            for item in items]  # is held and raised here, after it
             _wait_here(futures)
-            return list(self._client.gather(futures))
+            with _sigint_held():
+                results = list(self._client.gather(futures))
+            return results
         finally:
             for future in futures:
                 future.release()
