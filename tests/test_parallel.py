@@ -148,8 +148,15 @@ def test_ctrl_c_to_the_whole_process_group_closes_the_cluster_cleanly(tmp_path: 
 
     script = tmp_path / "run.py"
     script.write_text(INTERRUPTED_RUN)
+    def as_a_terminal_job() -> None:
+        # a terminal's foreground job takes SIGINT by its default action; a child inherits
+        # whatever its parent has (a background run ignores it): reset both here
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
     process = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+                               stderr=subprocess.PIPE, text=True, start_new_session=True,
+                               preexec_fn=as_a_terminal_job)
     assert process.stdout is not None
     assert process.stdout.readline().strip() == "ready"
     time.sleep(1.0)  # the tasks are running in the workers
