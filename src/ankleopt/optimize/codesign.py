@@ -39,6 +39,7 @@ from ankleopt.drive import Drive, Motor, drive_summary
 from ankleopt.drive.thermal import winding_temperature_bound
 from ankleopt.errors import OptimizationError
 from ankleopt.gait import GaitCycle
+from ankleopt.geometry import LinkageGeometry
 from ankleopt.kinematics import ankle_angle_from_stroke
 from ankleopt.optimize.chain import Baselines, baseline_forces
 from ankleopt.optimize.geometry_space import GeometrySettings
@@ -375,13 +376,21 @@ class CoDesignProblem:
     def _task(self, chain: Baselines, rows: NDArray[np.intp], force: Array
               ) -> dict[str, TaskConstraint]:
         """The task constraints of each candidate's trajectory (normalised, <= 0 met)."""
-        geometry, task, gait = self.design.geometry, self._task_limits, self.gait
-        stroke = chain.stroke[rows]
-        band = ankle_band_constraint(ankle_angle_from_stroke(geometry, stroke), self._target,
+        return self._task_constraints(self.design.geometry, chain.stroke[rows], self._target,
+                                      force, chain.stroke_velocity[rows])
+
+    def _task_constraints(self, geometry: LinkageGeometry, stroke: Array, target: Array,
+                          force: Array, velocity: Array, spring_power: Array | None = None
+                          ) -> dict[str, TaskConstraint]:
+        """The four task constraints of strokes (m, n) on ``geometry`` against the ankle
+        ``target``, with the actuator ``force`` and the springs' power on the linkage (when
+        given) in the delivered work; the limits are the search's (:meth:`_task_setup`)."""
+        task, period = self._task_limits, self.gait.period
+        band = ankle_band_constraint(ankle_angle_from_stroke(geometry, stroke), target,
                                      task.ankle_band)
-        work = ankle_work_constraint(
-            delivered_ankle_work(force, chain.stroke_velocity[rows], gait.period),
-            self._data_work, task.work_fraction)
+        work = ankle_work_constraint(delivered_ankle_work(force, velocity, period,
+                                                          spring_power),
+                                     self._data_work, task.work_fraction)
         angle = minimum_constraint("transmission_angle", transmission_angle(geometry, stroke),
                                    task.min_transmission_angle, "rad")
         distance = minimum_constraint("singularity_distance",

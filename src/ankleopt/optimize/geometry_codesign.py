@@ -36,7 +36,6 @@ from ankleopt.drive import Motor
 from ankleopt.errors import AnkleoptError, OptimizationError
 from ankleopt.gait import GaitCycle
 from ankleopt.geometry import LinkageGeometry
-from ankleopt.kinematics import ankle_angle_from_stroke
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings
 from ankleopt.optimize.geometry_chain import geometry_forces
 from ankleopt.optimize.objectives import OBJECTIVES
@@ -45,14 +44,8 @@ from ankleopt.simulation import Design, SimulationResult
 from ankleopt.springs import SpringBasis, parse_pair
 from ankleopt.task import (
     TaskConstraint,
-    ankle_band_constraint,
     ankle_target,
-    ankle_work_constraint,
-    delivered_ankle_work,
-    minimum_constraint,
-    singularity_distance,
     task_constraints,
-    transmission_angle,
 )
 
 Array = NDArray[np.float64]
@@ -150,20 +143,10 @@ class GeometryCoDesignProblem(CoDesignProblem):
 
     def _task_of(self, geometry: LinkageGeometry, stroke: Array, force: Array,
                  velocity: Array, share: Array) -> dict[str, TaskConstraint]:
-        task = self._task_limits
         target, _, _ = ankle_target(self.gait.ankle_angle, geometry)  # within its own reach
-        band = ankle_band_constraint(ankle_angle_from_stroke(geometry, stroke), target,
-                                     task.ankle_band)
         # the springs' power on the linkage, -F_s dl/dt = -share v (task.delivered_ankle_work)
-        work = ankle_work_constraint(delivered_ankle_work(force, velocity, self.gait.period,
-                                                          -share * velocity),
-                                     self._data_work, task.work_fraction)
-        angle = minimum_constraint("transmission_angle", transmission_angle(geometry, stroke),
-                                   task.min_transmission_angle, "rad")
-        distance = minimum_constraint("singularity_distance",
-                                      singularity_distance(geometry, stroke),
-                                      task.min_singularity_distance, "m")
-        return {c.name: c for c in (band, work, angle, distance)}
+        return self._task_constraints(geometry, stroke, target, force, velocity,
+                                      -share * velocity)
 
     def evaluate(self, x: Array) -> Evaluation:
         """Objectives and constraints of designs ``x`` (m, d) (or one (d,))."""
