@@ -121,6 +121,27 @@ def test_workers_use_one_core_each(cluster: TaskPool) -> None:
     assert set(cluster.map(numba_threads, range(4))) == {"1"}
 
 
+def start_environment(shared: None, item: int) -> dict[str, str]:
+    """The environment the worker process was started with (glibc reads MALLOC_* then)."""
+    raw = Path("/proc/self/environ").read_bytes().split(b"\0")
+    pairs = (entry.decode(errors="replace").partition("=") for entry in raw if entry)
+    return {key: value for key, _, value in pairs}
+
+
+@pytest.mark.skipif(not Path("/proc/self/environ").exists(), reason="Linux's /proc only")
+def test_workers_start_with_the_allocator_settings_and_leave_ours_alone() -> None:
+    from ankleopt.parallel import WORKER_ALLOCATOR, WORKER_ENVIRONMENT
+
+    before = dict(os.environ)
+    with TaskPool("local", workers=1) as pool:
+        environments = pool.map(start_environment, range(2))
+        assert dict(os.environ) == before  # the nanny's pre-spawn settings were undone here
+    for environment in environments:
+        for key, value in {**WORKER_ENVIRONMENT, **WORKER_ALLOCATOR}.items():
+            assert environment.get(key) == value, key
+    assert dict(os.environ) == before
+
+
 INTERRUPTED_RUN = """
 import sys, time
 from ankleopt.parallel import TaskPool

@@ -59,6 +59,15 @@ NAMED_SCHEDULERS = ("serial", "local")
 #: parallel over designs within a process; across workers the tasks are the parallelism).
 WORKER_ENVIRONMENT = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
                       "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+#: glibc's allocator in each worker process, set before the process starts (Dask's
+#: ``distributed.nanny.pre-spawn-environ``, whose own default trims the heap back to the
+#: system past 64 KiB): the numpy temporaries of a generation (megabytes each) are reused from
+#: the heap instead of being mapped, faulted in page by page and unmapped again, and the heap
+#: is not trimmed. Two workers of the co-design on 2 cores ran 2x slower without it, in system
+#: time (``benchmarks/bench_codesign.py``). A worker's memory stays at its peak instead.
+WORKER_ALLOCATOR = {"MALLOC_TRIM_THRESHOLD_": str(2**31),
+                    "MALLOC_MMAP_THRESHOLD_": str(2**25),  # glibc's largest: 32 MiB
+                    "MALLOC_TOP_PAD_": str(2**26)}
 #: Retries of a task that raised (a dead worker's tasks are rerun by the scheduler as well).
 DEFAULT_RETRIES = 2
 
@@ -117,6 +126,18 @@ def _sigint_deferred() -> Iterator[None]:
     finally:
         signal.signal(signal.SIGINT, handler)
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+
+
+@contextmanager
+def _environment_kept() -> Iterator[None]:
+    """This process's environment as it was before the block: Dask's nanny sets its
+    pre-spawn variables here before it spawns a worker, for the worker to inherit."""
+    saved = dict(os.environ)
+    try:
+        yield
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
 
 
 @contextmanager
@@ -206,11 +227,15 @@ class TaskPool:
         self.session += 1
         if self.is_serial:
             return self
+        import dask
         from distributed import Client, LocalCluster
 
         try:
             if self.scheduler == "local":
-                with _sigint_deferred():
+                with _sigint_deferred(), _environment_kept(), dask.config.set(
+                        {"distributed.nanny.pre-spawn-environ": {
+                            **dask.config.get("distributed.nanny.pre-spawn-environ", {}),
+                            **WORKER_ENVIRONMENT, **WORKER_ALLOCATOR}}):
                     self._cluster = LocalCluster(
                         n_workers=self.workers or os.cpu_count() or 1, threads_per_worker=1,
                         processes=True, dashboard_address=None, silence_logs=logging.ERROR,
