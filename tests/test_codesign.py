@@ -13,6 +13,7 @@ from ankleopt.cli import main
 from ankleopt.gait import load_gait
 from ankleopt.optimize.chain import baseline_forces
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings
+from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.stroke import seed_stroke_profile
 
 
@@ -112,14 +113,16 @@ def test_every_spring_kind_is_exact_in_the_codesign(gait, mode):
     slot = SpringSlot(pair="3-4", mode=SpringMode(mode))
     problem = CoDesignProblem(Design(), CoDesignSettings(vary=("spring", "drive"), slot=slot),
                               gait=gait)
+    stored = []
     for fraction in (0.23, 0.61):
         x = np.array([low + fraction * (high - low) for low, high in problem.bounds])
         evaluation = problem.evaluate(x)
         full = simulate(problem.design_for(x), gait).summary()
-        for name, key in (("energy", "electrical_energy_per_stride_J"),
-                          ("peak_power", "peak_electrical_power_W"),
-                          ("peak_force", "peak_abs_actuator_force_N")):
-            assert evaluation.objectives[name][0] == pytest.approx(full[key], rel=1e-9)
+        for name, objective in OBJECTIVES.items():  # the drive's mass included
+            assert evaluation.objectives[name][0] == pytest.approx(
+                full[objective.summary_key], rel=1e-9), name
+        stored.append(full["spring_mass_estimate_kg"])
+    assert max(stored) > 1e-3  # the spring's mass is in the drive's, not zero throughout
 
 
 def test_trajectory_candidates_meet_the_task_constraints_by_hand(gait):

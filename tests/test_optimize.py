@@ -28,6 +28,8 @@ SUMMARY_KEYS = {
     "peak_force": "peak_abs_actuator_force_N",
     "peak_power": "peak_electrical_power_W",
     "rms_current": "rms_motor_current_A",
+    "energy_no_regeneration": "electrical_energy_per_stride_no_regeneration_J",
+    "drive_mass": "drive_mass_kg",
 }
 
 
@@ -472,7 +474,9 @@ def test_robust_aggregates_over_cycles(design, both_sides, problem, aggregate):
         assert per_cycle.shape == (4, 2)
         assert np.array_equal(evaluation.objectives[name], reduce(per_cycle, axis=1))
         assert np.allclose(per_cycle[:, 0], single.objectives[name], rtol=1e-12, atol=0)
-        assert not np.allclose(per_cycle[:, 1], per_cycle[:, 0], rtol=1e-3, atol=0)
+        if name != "drive_mass":  # the springs' stored energy follows the stroke, which the
+            # seed profile sets by cycle fraction: much the same on both sides
+            assert not np.allclose(per_cycle[:, 1], per_cycle[:, 0], rtol=1e-3, atol=0)
     left = simulate(robust.design_for(x[0]), both_sides[1]).summary()
     for name, key in SUMMARY_KEYS.items():
         assert _rel(evaluation.per_cycle[name][0, 1], left[key]) <= 1e-9

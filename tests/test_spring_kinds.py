@@ -49,7 +49,9 @@ LINEAR = [m for m in SpringMode if not (m.is_clutched or m.is_nonlinear)]
 SUMMARY_KEYS = {"energy": "electrical_energy_per_stride_J",
                 "peak_force": "peak_abs_actuator_force_N",
                 "peak_power": "peak_electrical_power_W",
-                "rms_current": "rms_motor_current_A"}
+                "rms_current": "rms_motor_current_A",
+                "energy_no_regeneration": "electrical_energy_per_stride_no_regeneration_J",
+                "drive_mass": "drive_mass_kg"}
 
 
 def _rel(a: float, b: float) -> float:

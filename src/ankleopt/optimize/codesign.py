@@ -44,9 +44,15 @@ from ankleopt.kinematics import ankle_angle_from_stroke
 from ankleopt.optimize.chain import Baselines, baseline_forces
 from ankleopt.optimize.geometry_space import GeometrySettings
 from ankleopt.optimize.objectives import OBJECTIVES
-from ankleopt.optimize.problem import Evaluation, Limits, SpringSlot
+from ankleopt.optimize.problem import Evaluation, Limits, SpringSlot, objective_values
 from ankleopt.simulation import Design, StrokeSpec
-from ankleopt.springs import SQUARED_LENGTH_FLOOR, Spring, SpringBasis, spring_state
+from ankleopt.springs import (
+    SQUARED_LENGTH_FLOOR,
+    Spring,
+    SpringBasis,
+    spring_state,
+    stored_energy,
+)
 from ankleopt.stroke import Trajectories, parametric_strokes, spec_with, trajectory_variables
 from ankleopt.task import (
     TaskConstraint,
@@ -439,7 +445,8 @@ class CoDesignProblem:
     def _spring_share(self, x: Array, values: Array, slopes: Array
                       ) -> tuple[Array, dict[str, Array]]:
         """The spring's share of the actuator force (m, n) [N] of designs ``x`` (m, d) on their
-        spring bases (8, m, n), and its extremes (peak force, deflection, shortest length)."""
+        spring bases (8, m, n), and its extremes (peak force, deflection, shortest length,
+        peak stored energy)."""
         if self.slot.mode.code < LINEAR_FAMILY_CODES:  # linear laws: all designs at once
             k, l0, ax, ay, bx, by = self._part(x, "spring1_")
             weights = SpringBasis.weights(np.column_stack([ax, ay]), np.column_stack([bx, by]))
@@ -449,9 +456,14 @@ class CoDesignProblem:
                 self.slot.mode.code)
         else:  # clutched and nonlinear springs: each through its own law, on its stroke
             length, stretch, spring_force, share = self._spring_kinds(x, values, slopes)
+        column = [i for i, n in enumerate(self.names)
+                  if n.startswith("spring1_") and n.endswith("_exponent")]
+        exponent = x[:, column[0]][:, None] if column else 1.0  # the power law's, else linear
+        energy = stored_energy(stretch, spring_force, self.slot.mode.code, exponent)
         return share, {"spring_force": np.max(np.abs(spring_force), axis=1),
                        "spring_deflection": np.max(np.abs(stretch), axis=1),
-                       "spring_length": np.min(length, axis=1)}
+                       "spring_length": np.min(length, axis=1),
+                       "spring_energy": np.max(energy, axis=1)}
 
     def _drive_and_limits(self, x: Array, force: Array, velocity: Array, acceleration: Array,
                           stats: dict[str, Array]
@@ -464,14 +476,14 @@ class CoDesignProblem:
                                              "motor_speed", "winding_temperature")}
         motor = self.design.drive.motor
         ambient = self.design.drive.ambient_temperature
+        spring_energy = stats.get("spring_energy", np.zeros(m))
         for i in range(m):  # one call of the compiled drive law per design (its own lead/ratio)
             drive = self.drive_for(x[i])
             s = drive_summary(drive, force[i], velocity[i], acceleration[i],
                               period=self.gait.period)
-            for name, objective in OBJECTIVES.items():
-                key = objective.drive_attribute
-                raw[name][i] = float(getattr(s, key)) if key else float(
-                    np.max(np.abs(force[i])))
+            for name, value in objective_values(s, np.max(np.abs(force[i])),
+                                                spring_energy[i], motor.mass).items():
+                raw[name][i] = float(value)
             raw["motor_current"][i] = float(s.peak_current)
             raw["motor_voltage"][i] = float(s.peak_voltage)
             raw["motor_speed"][i] = drive.motor_speed_per_velocity * float(

@@ -114,9 +114,10 @@ class CoDesign:
 
     @property
     def best(self) -> MotorRun:
-        """The feasible run with the lowest objective (the lowest of all when none is)."""
+        """The feasible run with the lowest objective (the lowest of all when none is); ties
+        (motors of the same mass, with ``drive_mass``) go to the lower energy per stride."""
         candidates = [r for r in self.runs if r.feasible] or list(self.runs)
-        return min(candidates, key=lambda r: r.value(self.objective))
+        return min(candidates, key=lambda r: (r.value(self.objective), r.value("energy")))
 
     @property
     def feasible(self) -> bool:
@@ -129,7 +130,8 @@ class CoDesign:
         candidates = [r for r in self.runs if r.no_spring_feasible]
         if not candidates:
             return None
-        return min(candidates, key=lambda r: r.no_spring_value(self.objective))
+        return min(candidates, key=lambda r: (r.no_spring_value(self.objective),
+                                              r.no_spring_value("energy")))
 
 
 def full_violations(result: SimulationResult, problem: CoDesignProblem) -> tuple[str, ...]:

@@ -5,9 +5,10 @@ that a slot's kind of law is fixed over its inner loop) into one actuator-force 
 design: the springs' lengths from the basis ``l^2 = W @ G``, their forces and shares
 ``F_s dl_s/d(stroke)``; then over the samples the drive model, reducing to per-design sums and
 extremes. It writes none of these laws itself: the weights, the length, the clutch's
-window and the force law and share of every kind are :func:`ankleopt.springs.basis_weights`,
-:func:`ankleopt.springs.length_and_slope`, :func:`ankleopt.springs.clutch_window`,
-:func:`ankleopt.springs.in_window` and :func:`ankleopt.springs.spring_law`,
+window, the force law and share of every kind and the stored energy are
+:func:`ankleopt.springs.basis_weights`, :func:`ankleopt.springs.length_and_slope`,
+:func:`ankleopt.springs.clutch_window`, :func:`ankleopt.springs.in_window`,
+:func:`ankleopt.springs.spring_law` and :func:`ankleopt.springs.stored_energy`,
 the drive is :func:`ankleopt.drive.drive_step` (the per-sample law and the per-stride sums of
 :func:`ankleopt.drive.drive_summary`), and :meth:`ankleopt.drive.DriveSummary.from_sums`
 turns the sums into energies and peaks. :class:`ankleopt.optimize.SpringProblem` uses it by
@@ -31,11 +32,13 @@ from ankleopt.springs import (
     in_window,
     length_and_slope,
     spring_law,
+    stored_energy,
 )
 
 #: Columns of the kernel's per-design output: the drive's :data:`ankleopt.drive.SUMS`, then
-#: the spring and force extremes.
-COLUMNS = (*SUMS, "max_abs_force", "max_abs_spring_force", "max_abs_deflection", "min_length")
+#: the spring and force extremes and the springs' peak stored energies summed over the springs.
+COLUMNS = (*SUMS, "max_abs_force", "max_abs_spring_force", "max_abs_deflection", "min_length",
+           "peak_stored_energy")
 
 
 @njit(parallel=True, cache=True, error_model="numpy", fastmath={"contract"})
@@ -91,9 +94,11 @@ def evaluate_designs(x: np.ndarray, values: np.ndarray, derivatives: np.ndarray,
         max_spring = 0.0
         max_defl = 0.0
         min_len = np.inf
+        stored = 0.0
         for s in range(slots):  # slot-major: the slot's kind is fixed over its samples
             mode = modes[s]
             clutched = mode >> 2 == CLUTCHED_KIND
+            peak_energy = 0.0
             for j in range(n):
                 squared = 0.0
                 squared_slope = 0.0
@@ -110,7 +115,10 @@ def evaluate_designs(x: np.ndarray, values: np.ndarray, derivatives: np.ndarray,
                 min_len = min(min_len, length)
                 max_defl = max(max_defl, abs(stretch))
                 max_spring = max(max_spring, abs(spring))
+                peak_energy = max(peak_energy, stored_energy(stretch, spring, mode,
+                                                             params[s, 6]))
                 total[j] += share
+            stored += peak_energy
         sums = start_sums()
         max_force = 0.0
         for j in range(n):
@@ -124,4 +132,5 @@ def evaluate_designs(x: np.ndarray, values: np.ndarray, derivatives: np.ndarray,
         out[i, drive_columns + 1] = max_spring
         out[i, drive_columns + 2] = max_defl
         out[i, drive_columns + 3] = min_len
+        out[i, drive_columns + 4] = stored
     return out

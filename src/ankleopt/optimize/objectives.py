@@ -25,7 +25,8 @@ class Objective:
         The key of the same quantity in ``SimulationResult.summary()``.
     drive_attribute : str or None
         The attribute of :class:`~ankleopt.drive.DriveSummary` that holds it (``None``: not a
-        drive quantity, e.g. the actuator force).
+        drive quantity: the actuator force, or the drive's mass, which
+        :func:`ankleopt.optimize.problem.objective_values` forms).
     """
 
     name: str
@@ -42,6 +43,11 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
               "peak_electrical_power"),
     Objective("peak_force", "peak |actuator force|", "N", "peak_abs_actuator_force_N"),
     Objective("rms_current", "RMS motor current", "A", "rms_motor_current_A", "rms_current"),
+    Objective("energy_no_regeneration",
+              "electrical energy per stride drawn, none recovered", "J",
+              "electrical_energy_per_stride_no_regeneration_J", "energy_no_regeneration"),
+    Objective("drive_mass", "drive mass: the motor's + the springs' estimated from their peak "
+              "stored energy", "kg", "drive_mass_kg"),
 )}
 
 #: The objective names, in the registry's order (the CLI's choices).

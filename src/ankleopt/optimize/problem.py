@@ -47,6 +47,8 @@ from ankleopt.springs import (
     SpringBasis,
     SpringMode,
     parse_pair,
+    spring_mass_estimate,
+    stored_energy,
 )
 
 Array = NDArray[np.float64]
@@ -220,6 +222,36 @@ class CycleData:
     bases: tuple[SpringBasis, ...]
     length_at_stroke_min: tuple[SpringBasis, ...]
     fractions: Array
+
+
+def objective_values(summary: DriveSummary, peak_force: Array, spring_peak_energy: Array,
+                     motor_mass: float) -> dict[str, Array]:
+    """Every objective of :data:`~ankleopt.optimize.objectives.OBJECTIVES` for m designs: the
+    one place they are formed, for every problem.
+
+    Parameters
+    ----------
+    summary : DriveSummary
+        The designs' drive over the stride (the drive objectives are its attributes).
+    peak_force : ndarray
+        (m,) the largest |actuator force| [N].
+    spring_peak_energy : ndarray
+        (m,) the springs' peak stored energies, summed over the springs [J] (zero: no spring).
+    motor_mass : float
+        [kg].
+
+    Returns
+    -------
+    dict
+        name -> (m,); the drive's mass is the motor's plus
+        :func:`ankleopt.springs.spring_mass_estimate` of the springs' peak stored energy (the
+        estimate is linear in it, so the sum over springs is the springs' total).
+    """
+    values = {name: np.asarray(getattr(summary, o.drive_attribute), dtype=float)
+              for name, o in OBJECTIVES.items() if o.drive_attribute is not None}
+    values["peak_force"] = np.asarray(peak_force, dtype=float)
+    values["drive_mass"] = motor_mass + spring_mass_estimate(spring_peak_energy)
+    return {name: values[name] for name in OBJECTIVES}
 
 
 @dataclass(frozen=True)
@@ -404,15 +436,15 @@ class SpringProblem:
 
         ``F = F0 + sum_s F_s dl_s/d(stroke)``, the shares from
         :meth:`ankleopt.springs.SpringBasis.state`. With ``stats``, also records per design
-        the largest |spring force| [N], the largest |deflection| [m] and the shortest spring
-        length [m].
+        the largest |spring force| [N], the largest |deflection| [m], the shortest spring
+        length [m] and the springs' peak stored energies, summed over the springs [J].
         """
         c = self.cycles[cycle]
         m, n = x.shape[0], c.stroke.size
         force = out if out is not None else np.empty((m, n))
         force[...] = c.baseline_force
         worst_force, worst_deflection = np.zeros(m), np.zeros(m)
-        shortest = np.full(m, np.inf)
+        shortest, energy = np.full(m, np.inf), np.zeros(m)
         for i, slot in enumerate(self.slots):
             columns = self.columns[i]
 
@@ -430,20 +462,24 @@ class SpringProblem:
                                      cycle=c.fractions)
             force += state.share
             if stats is not None:
+                energy += stored_energy(state.stretch, state.force, slot.mode.code,
+                                        np.asarray(value("exponent"), dtype=float)).max(axis=1)
                 shortest = np.minimum(shortest, state.length.min(axis=1))
                 worst_deflection = np.maximum(worst_deflection,
                                               np.abs(state.stretch).max(axis=1))
                 worst_force = np.maximum(worst_force, np.abs(state.force).max(axis=1))
         if stats is not None:
             stats.update(spring_force=worst_force, spring_deflection=worst_deflection,
-                         spring_length=shortest)
+                         spring_length=shortest, spring_energy=energy)
         return force
 
-    def _record(self, out: dict[str, Array], j: int, summary: DriveSummary) -> None:
-        """The drive's objectives and constraints of cycle ``j`` into ``out``."""
-        out["energy"][:, j] = summary.energy_with_regeneration
-        out["peak_power"][:, j] = summary.peak_electrical_power
-        out["rms_current"][:, j] = summary.rms_current
+    def _record(self, out: dict[str, Array], j: int, summary: DriveSummary,
+                peak_force: Array, spring_energy: Array) -> None:
+        """The objectives (:func:`objective_values`) and the motor's constraints of cycle
+        ``j`` into ``out``."""
+        for name, value in objective_values(summary, peak_force, spring_energy,
+                                            self.design.drive.motor.mass).items():
+            out[name][:, j] = value
         out["motor_current"][:, j] = summary.peak_current
         out["motor_voltage"][:, j] = summary.peak_voltage
 
@@ -458,15 +494,16 @@ class SpringProblem:
             stats: dict[str, Array] = {}
             force = self.actuator_force(x, j, stats=stats)
             self._record(out, j, drive_summary(self.design.drive, force, cycle.velocity,
-                                               cycle.acceleration, period=cycle.period))
-            out["peak_force"][:, j] = np.maximum(force.max(axis=1), -force.min(axis=1))
+                                               cycle.acceleration, period=cycle.period),
+                         np.maximum(force.max(axis=1), -force.min(axis=1)),
+                         stats["spring_energy"])
             for key in ("spring_force", "spring_deflection", "spring_length"):
                 out[key][:, j] = stats[key]
         return out
 
     def _evaluate_compiled(self, x: Array) -> dict[str, Array]:
         """The same reductions as :meth:`_evaluate_chunk`, by the fused numba kernel."""
-        from ankleopt.optimize.kernel import evaluate_designs
+        from ankleopt.optimize.kernel import COLUMNS, evaluate_designs
 
         drive = self.design.drive
         modes = np.array([slot.mode.code for slot in self.slots], dtype=np.int64)
@@ -486,11 +523,15 @@ class SpringProblem:
                                    np.broadcast_to(inertia_torque, cycle.velocity.shape).copy(),
                                    back_emf, drive.law_constants, layout, fixed, references,
                                    cycle.fractions)
+            extremes = {name: raw[:, drive_columns + offset]
+                        for offset, name in enumerate(COLUMNS[drive_columns:])}
             self._record(out, j, DriveSummary.from_sums(drive, raw[:, :drive_columns],
-                                                        cycle.stroke.size, cycle.period))
-            for offset, key in enumerate(("peak_force", "spring_force", "spring_deflection",
-                                          "spring_length")):
-                out[key][:, j] = raw[:, drive_columns + offset]
+                                                        cycle.stroke.size, cycle.period),
+                         extremes["max_abs_force"], extremes["peak_stored_energy"])
+            for column, key in (("max_abs_spring_force", "spring_force"),
+                                ("max_abs_deflection", "spring_deflection"),
+                                ("min_length", "spring_length")):
+                out[key][:, j] = extremes[column]
         return out
 
     def evaluate(self, x: Array) -> Evaluation:
@@ -568,4 +609,5 @@ __all__ = [
     "SpringProblem",
     "SpringSlot",
     "default_cycles",
+    "objective_values",
 ]

@@ -44,8 +44,7 @@ Array = NDArray[np.float64]
 Progress = Callable[[str, int, int], None]
 #: The full simulation's numbers kept per cycle (summary keys).
 CYCLE_KEYS = tuple(o.summary_key for o in OBJECTIVES.values()) + (
-    "electrical_energy_per_stride_no_regeneration_J", "peak_motor_current_A",
-    "peak_motor_voltage_V")
+    "peak_motor_current_A", "peak_motor_voltage_V")
 
 
 @dataclass(frozen=True, kw_only=True)

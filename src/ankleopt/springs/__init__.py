@@ -73,6 +73,7 @@ from ankleopt.springs.laws import (
     spring_law,
     spring_share,
     spring_state,
+    stored_energy,
 )
 from ankleopt.springs.spring import (
     Spring,
@@ -118,4 +119,5 @@ __all__ = [
     "spring_mass_estimate",
     "spring_share",
     "spring_state",
+    "stored_energy",
 ]

@@ -206,6 +206,17 @@ def spring_law(length: Values, slope: Values, stiffness: Values, rest_length: Va
 
 
 @register_jitable(inline="always")
+def stored_energy(stretch: Values, force: Values, mode: int, exponent: Values) -> Values:
+    """The energy a spring stores [J] at stretch ``d`` [m] under its force ``F`` [N] (of
+    :func:`spring_law`): ``F d / 2`` on the linear law, ``F d / (p + 1)`` on the power law of
+    exponent ``p`` [-] (``= k d_ref^2 |d / d_ref|^(p + 1) / (p + 1)``); zero where a one-way
+    spring does not act or a clutch does not hold it (``F = 0`` there)."""
+    if mode >> 2 == NONLINEAR_KIND:
+        return force * stretch / (exponent + 1.0)
+    return 0.5 * force * stretch
+
+
+@register_jitable(inline="always")
 def spring_share(length: Values, slope: Values, stiffness: Values, free_length: Values,
                  mode: int) -> tuple[Values, Values, Values]:
     """The share of the actuator force of a spring on the linear law (:func:`force_law`):
@@ -330,9 +341,8 @@ def spring_energy(length: ArrayLike, stiffness: ArrayLike, free_length: ArrayLik
     mode = SpringMode(mode)
     stretch, force, _, _ = _law(np.asarray(length, dtype=float), 0.0, stiffness, free_length,
                                 mode, exponent, reference_deflection, engage, release, cycle)
-    if mode.is_nonlinear:
-        return force * stretch / (np.asarray(exponent, dtype=float) + 1.0)
-    return 0.5 * force * stretch
+    return np.asarray(stored_energy(stretch, force, mode.code, np.asarray(exponent,
+                                                                          dtype=float)))
 
 
 @dataclass(frozen=True)
