@@ -93,3 +93,10 @@ def test_the_codesign_by_drive_mass_picks_the_lightest_drive(gait):
     assert result.best.value("drive_mass") == lightest
     assert result.best.value("energy") == min(r.value("energy") for r in pool
                                               if r.value("drive_mass") == lightest)
+
+
+def test_an_optimum_above_its_reference_is_said_so():
+    from ankleopt.report.optimize import _relative
+
+    assert _relative(44.94) == "44.9 % below"
+    assert _relative(-7.3) == "7.3 % above"

@@ -21,6 +21,12 @@ from ankleopt.report.plots.common import save_figure
 from ankleopt.report.plots.optimize import plot_comparison, plot_pareto
 
 
+def _relative(percent: float) -> str:
+    """``"44.9 % below"`` or, for an optimum above its reference (e.g. a spring's mass on
+    ``drive_mass``), ``"7.3 % above"``."""
+    return f"{abs(percent):.1f} % {'below' if percent >= 0 else 'above'}"
+
+
 def optimization_summary(opt: SpringOptimization, *, command: str = "") -> dict[str, Any]:
     """Every number of the optimisation, SI, units in the keys (``optimization.json``)."""
     s = opt.settings
@@ -80,8 +86,8 @@ def optimization_text(opt: SpringOptimization) -> str:
             f"optimize ({opt.design.load_mode.value}, {s.objective}): best {opt.best.name} "
             + (f"{float(best.values[0]):.4g} {unit} ({s.aggregate} over {opt.cycles} cycles); "
                f"on the first cycle " if s.robust else "")
-            + f"{value:.4g} {unit} ({opt.improvement_pct(opt.no_spring):.1f} % below no "
-            f"spring, {opt.improvement_pct(opt.seed_spring):.1f} % below the seed's spring); "
+            + f"{value:.4g} {unit} ({_relative(opt.improvement_pct(opt.no_spring))} no "
+            f"spring, {_relative(opt.improvement_pct(opt.seed_spring))} the seed's spring); "
             f"within the constrained limits ({s.constrained_limits}): "
             f"{'yes' if best.feasible else 'NO, violates ' + '; '.join(best.violations)}"
             + (f"\nnote: also exceeds (not constrained; --rms-limit constrains the RMS "
@@ -127,8 +133,8 @@ def _report(opt: SpringOptimization, summary: dict[str, Any], out_dir: Path,
         f"{html.esc(OBJECTIVES[objective].description)} [{unit}], {robust}.</p>",
         f"<div class='box'><p>The optimum ({html.esc(opt.best.name)}) has "
         f"{html.esc(objective)} = {opt.resimulated():.4g} {unit}: "
-        f"{opt.improvement_pct(opt.no_spring):.1f} % below no spring and "
-        f"{opt.improvement_pct(opt.seed_spring):.1f} % below the seed's spring (k = 1000 N/m, "
+        f"{_relative(opt.improvement_pct(opt.no_spring))} no spring and "
+        f"{_relative(opt.improvement_pct(opt.seed_spring))} the seed's spring (k = 1000 N/m, "
         f"links 3-4).{infeasible}</p></div>",
         explorer_link(explorer, "the optimum"),
         html.table(["case", "energy per stride [J]", "peak electrical power [W]",
