@@ -466,6 +466,18 @@ def study(design_file: Path | None, stiffness_list: str | None, pair_list: str |
 @click.option("--ankle-range-deg", "ankle_range_deg", default=None, metavar="LOW,HIGH",
               help="With --vary geometry: the ankle angles the linkage must reach over its "
                    "stroke [deg], + dorsiflexion. Default Table 1's reach, -9.61,-0.05.")
+@click.option("--lead-range", "lead_range", metavar="MIN,MAX",
+              help="With --vary ...,drive: the screw lead's range [mm] (default 1,10).")
+@click.option("--leads", "leads_list", metavar="LIST",
+              help="With --vary ...,drive: standard leads to snap to [mm], e.g. 1,2,2.5,4,5 "
+                   "(the lead's range is theirs unless --lead-range is given).")
+@click.option("--ratio-range", "ratio_range", metavar="MIN,MAX",
+              help="With --vary ...,drive: the reduction ratio's range [-] (default 1,5).")
+@click.option("--screws", "screws_file", type=click.Path(dir_okay=False, path_type=Path),
+              help="With --vary ...,drive: a CSV of real ball screws (name, lead_mm, "
+                   "diameter_mm, efficiency_driving, efficiency_backdriven, inertia_kg_m2, "
+                   "source): the search chooses one row and uses its own efficiencies and "
+                   "inertia.")
 @click.option("--resume", is_flag=True, help="Continue from the checkpoints in --out.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @OUT_OPTION
@@ -477,7 +489,9 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
              seed: int, generations: int, population: int, vary_list: str | None,
              ankle_band_deg: float, work_fraction: float, trajectory_profile: str,
              motors_source: str | None, envelope_mm: str, min_link_mm: float,
-             ankle_range_deg: str | None, resume: bool, quiet: bool, out_dir: Path) -> None:
+             ankle_range_deg: str | None, lead_range: str | None, leads_list: str | None,
+             ratio_range: str | None, screws_file: Path | None, resume: bool, quiet: bool,
+             out_dir: Path) -> None:
     """Optimise spring stiffness, free length and attachment points against the motor.
 
     Writes best_design.toml (for simulate/study --design), pareto.csv and pareto.png/svg,
@@ -510,6 +524,10 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
                                  f"{free_length_mm!r}")
     if two_springs and len(pairs) < 2:
         _fail(click.BadParameter("--two-springs needs two pairs, e.g. --pairs 3-4,2-3"))
+    from ankleopt.cli_codesign import _transmission
+
+    transmission = _transmission(_names(vary_list or ""), lead_range, leads_list, ratio_range,
+                                 screws_file, trials=trials_source is not None)
     if trials_source is not None:
         from ankleopt.cli_robust import robust_command
 
@@ -532,7 +550,7 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
         _codesign(design_file, objective, _names(vary_list), pairs, mode, stiffness_max,
                   (low, high), half_width_mm / 1000.0, seed, generations, motors_source,
                   (ankle_band_deg, work_fraction), trajectory_profile, (scheduler, workers),
-                  resume, quiet, out_dir, build=build)
+                  resume, quiet, out_dir, build=build, transmission=transmission)
         return
     if scheduler != "local" or workers is not None:
         _fail(click.BadParameter("--scheduler and --workers go with --trials or --vary"))

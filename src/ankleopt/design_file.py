@@ -150,6 +150,8 @@ SCREW = Table("screw", BallScrew, at="drive.screw", params=(
     Param("efficiency_backdriven", gt=0, le=1),
     Param("inertia_kg_m2", ge=0, le=1),
     Param("diameter_m", gt=0, le=0.1),
+    Param("name"),
+    Param("source"),
 ))
 
 #: ``[reduction]``: motor turns per screw turn, a belt stage (:class:`Reduction`).

@@ -2,8 +2,10 @@
 
 :mod:`~ankleopt.drive.parameters` holds the parameters (:class:`BallScrew`, :class:`Reduction`,
 :class:`Motor`, :class:`Drive`) with their sources, :mod:`~ankleopt.drive.catalogue` the
-bundled motor catalogue (:func:`load_motor_catalogue`), :mod:`~ankleopt.drive.thermal` the
-two-node thermal model and :mod:`~ankleopt.drive.ratings` the ratings checked on a stride;
+bundled motor catalogue (:func:`load_motor_catalogue`), :mod:`~ankleopt.drive.screws` the
+reader of a user's table of real ball screws (:func:`load_screws`),
+:mod:`~ankleopt.drive.thermal` the two-node thermal model and :mod:`~ankleopt.drive.ratings`
+the ratings checked on a stride;
 :mod:`~ankleopt.drive.law` the one per-sample law (:func:`motor_torque`,
 :func:`terminal_voltage`) and the one per-stride reduction (:func:`accumulate`,
 :class:`DriveSummary`), compiled with numba and used by every path: the per-sample arrays of
@@ -42,6 +44,7 @@ from ankleopt.drive.parameters import (
     Reduction,
 )
 from ankleopt.drive.ratings import Rating, drive_ratings, exceeded_ratings
+from ankleopt.drive.screws import load_screws
 from ankleopt.drive.thermal import (
     ThermalResponse,
     mean_winding_temperature,
@@ -54,7 +57,7 @@ __all__ = [
     "COPPER_TEMPERATURE_COEFFICIENT", "SUMS", "BallScrew", "Drive", "DriveResponse",
     "DriveSummary", "Motor", "Rating", "Reduction", "ThermalResponse", "accumulate",
     "drive_ratings", "drive_response", "drive_step", "drive_summary", "exceeded_ratings",
-    "load_motor_catalogue", "mean_winding_temperature", "motor_torque",
+    "load_motor_catalogue", "load_screws", "mean_winding_temperature", "motor_torque",
     "periodic_thermal_response", "sample_terms", "start_sums", "stride_energy",
     "terminal_voltage", "thermal_stride", "winding_temperature_bound",
 ]

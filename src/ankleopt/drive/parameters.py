@@ -102,6 +102,13 @@ class BallScrew:
         Nominal diameter [m], > 0; it sets the lead angle ``atan(lead / (pi d))`` with which
         the efficiencies change when the lead does (:meth:`with_lead`). Default 8 mm (the
         assumed 8 x 2 mm screw).
+    name : str or None
+        The screw's catalogue name, e.g. a row of a user's screw table
+        (:func:`ankleopt.drive.screws.load_screws`); ``None`` (default) for the assumed
+        generic screw above. A named screw's efficiencies and inertia are its own (the row's),
+        not the lead-angle law's.
+    source : str or None
+        Where a named screw's values come from (default ``None``).
 
     See Also
     --------
@@ -113,6 +120,8 @@ class BallScrew:
     efficiency_backdriven: float = 0.80
     inertia: float = 1.0e-7
     diameter: float = 0.008
+    name: str | None = None
+    source: str | None = None
 
     def __post_init__(self) -> None:
         owner = type(self).__name__
@@ -123,6 +132,9 @@ class BallScrew:
              _efficiency(owner, "efficiency_backdriven", self.efficiency_backdriven))
         _set(self, "inertia", _non_negative(owner, "inertia", self.inertia, "kg m^2"))
         _set(self, "diameter", _positive(owner, "diameter", self.diameter, "m"))
+        for name in ("name", "source"):
+            if getattr(self, name) is not None:
+                _set(self, name, _text(owner, name, getattr(self, name)))
 
     @property
     def lead_angle(self) -> float:
@@ -145,7 +157,8 @@ class BallScrew:
         The efficiencies follow the lead angle by the power-screw law with this screw's
         friction angles (:attr:`friction_angles`), so ``with_lead(self.lead)`` is this screw
         and a smaller lead is less efficient, most of all back-driven. An optimiser that varies
-        the lead uses this: constant efficiencies would make a fine lead look free.
+        the lead uses this: constant efficiencies would make a fine lead look free. At another
+        lead it is no longer a catalogue screw: ``name`` and ``source`` become ``None``.
 
         Raises
         ------
@@ -163,7 +176,7 @@ class BallScrew:
                 f"deg is not above the back-driven friction angle {math.degrees(phi_b):.3f} deg "
                 f"of this screw, so it would not back-drive; use a lead above "
                 f"{math.pi * self.diameter * math.tan(phi_b) * 1e3:.3g} mm")
-        return replace(self, lead=lead,
+        return replace(self, lead=lead, name=None, source=None,
                        efficiency_driving=min(math.tan(lam) / math.tan(lam + phi_d), 1.0),
                        efficiency_backdriven=min(math.tan(lam - phi_b) / math.tan(lam), 1.0))
 

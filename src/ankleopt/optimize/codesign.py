@@ -9,8 +9,10 @@ Variables, in this order, for the parts named in ``vary``:
     net ankle work, the transmission angle and the distance from the singular end);
 ``drive``
     the screw lead [m] (continuous, or snapped to a list of standard leads; the efficiencies in
-    both power directions follow the lead angle, :meth:`~ankleopt.drive.BallScrew.with_lead`)
-    and the reduction ratio [-] (the reflected inertia follows it,
+    both power directions follow the lead angle, :meth:`~ankleopt.drive.BallScrew.with_lead`),
+    or one row of a table of real screws (``screws``: the variable ``drive_screw``, rounded to
+    a row of the table sorted by lead; that row's own efficiencies and inertia), and the
+    reduction ratio [-] (the reflected inertia follows it,
     :attr:`~ankleopt.drive.Drive.reflected_inertia`);
 ``spring``
     one spring's stiffness, free length and attachment points, as :class:`SpringSlot`.
@@ -35,9 +37,9 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ankleopt.drive import Drive, Motor, drive_summary
+from ankleopt.drive import BallScrew, Drive, Motor, drive_summary
 from ankleopt.drive.thermal import winding_temperature_bound
-from ankleopt.errors import OptimizationError
+from ankleopt.errors import DesignError, OptimizationError
 from ankleopt.gait import GaitCycle
 from ankleopt.geometry import LinkageGeometry
 from ankleopt.kinematics import ankle_angle_from_stroke
@@ -96,10 +98,15 @@ class CoDesignSettings:
     lead_bounds : tuple of float
         Screw lead [m] (default 1-10 mm, small ground ball screws).
     leads : tuple of float, optional
-        Standard leads [m] to snap to (e.g. 1, 2, 2.5, 3, 4, 5, 6, 8, 10 mm); ``None`` for a
+        Standard leads [m] to snap to (e.g. 1, 2, 2.5, 3, 4, 5, 6, 8, 10 mm), each within
+        ``lead_bounds`` (the lead variable's range, snapped to the nearest); ``None`` for a
         continuous lead.
     ratio_bounds : tuple of float
-        Reduction ratio (default 1-5, one belt stage).
+        Reduction ratio (default 1-5, one belt stage), ``1 <= low < high``.
+    screws : tuple of BallScrew, optional
+        Real screws to choose one of (e.g. :func:`ankleopt.drive.screws.load_screws`), each
+        named (names unique); the chosen row's efficiencies and inertia are used as they are.
+        With it, ``lead_bounds`` and ``leads`` are not used (``leads`` must then be ``None``).
     limits : Limits
         Spring and motor limits. ``motor_continuous_current`` (default on) constrains the
         continuous rating thermally: the steady-state winding temperature within the motor's
@@ -133,6 +140,7 @@ class CoDesignSettings:
     lead_bounds: tuple[float, float] = (0.001, 0.010)
     leads: tuple[float, ...] | None = None
     ratio_bounds: tuple[float, float] = (1.0, 5.0)
+    screws: tuple[BallScrew, ...] | None = None
     limits: Limits = field(default_factory=lambda: Limits(motor_continuous_current=True))
     samples: int | None = None
     search_margin: float = 0.02
@@ -152,6 +160,18 @@ class CoDesignSettings:
                 raise OptimizationError(f"{name} = {(low, high)} must satisfy 0 <= low < high")
         if self.leads is not None and (not self.leads or min(self.leads) <= 0.0):
             raise OptimizationError(f"leads = {self.leads} must be positive lengths [m]")
+        if self.ratio_bounds[0] < 1.0:
+            raise OptimizationError(f"ratio_bounds = {self.ratio_bounds}: a reduction ratio is "
+                                    f">= 1 (motor turns per screw turn)")
+        if self.leads is not None:
+            low, high = self.lead_bounds
+            outside = [lead for lead in self.leads if not low <= lead <= high]
+            if outside:
+                raise OptimizationError(f"leads {outside} [m] are outside lead_bounds = "
+                                        f"{self.lead_bounds} [m]: the search could not reach "
+                                        f"them")
+        if self.screws is not None:
+            self._check_screws()
         if self.samples is not None and self.samples < 32:
             raise OptimizationError(f"samples = {self.samples} must be >= 32")
         if not 0.0 <= self.search_margin < 0.5:
@@ -159,6 +179,24 @@ class CoDesignSettings:
         if self.trajectory_profile not in (None, "track", "seed"):
             raise OptimizationError(f"trajectory profile {self.trajectory_profile!r} is not one "
                                     f"of 'track', 'seed' (or None: the design's own)")
+
+    def _check_screws(self) -> None:
+        screws = self.screws
+        assert screws is not None
+        if self.leads is not None:
+            raise OptimizationError("leads and screws are two ways to give the screw: give one")
+        if not isinstance(screws, tuple) or not screws:
+            raise OptimizationError(f"screws = {screws!r} must be a non-empty tuple of "
+                                    f"BallScrew")
+        names: set[str] = set()
+        for i, screw in enumerate(screws):
+            if not isinstance(screw, BallScrew) or screw.name is None:
+                raise OptimizationError(f"screws[{i}] = {screw!r} must be a BallScrew with a "
+                                        f"name")
+            if screw.name in names:
+                raise OptimizationError(f"screws[{i}].name = {screw.name!r} repeats (names "
+                                        f"must be unique)")
+            names.add(screw.name)
 
     @property
     def search_samples(self) -> int | None:
@@ -213,9 +251,23 @@ class CoDesignProblem:
             self.trajectory = [name for name, _, _, _ in table]
             names += [f"trajectory_{name}" for name in self.trajectory]
             bounds += [limits for _, _, limits, _ in table]
-        if "drive" in settings.vary:
+        #: The screw table sorted by lead (stable), so that the index ``drive_screw`` runs
+        #: over leads in order; ``None``: the lead varies (:meth:`_lead`).
+        self.screws = (None if settings.screws is None else
+                       tuple(sorted(settings.screws, key=lambda screw: screw.lead)))
+        if "drive" in settings.vary and self.screws is not None:
+            names += ["drive_screw", "drive_ratio"]
+            bounds += [(-0.5, len(self.screws) - 0.5), settings.ratio_bounds]
+        elif "drive" in settings.vary:
             names += ["drive_lead", "drive_ratio"]
             bounds += [settings.lead_bounds, settings.ratio_bounds]
+            finest = min(settings.leads) if settings.leads else settings.lead_bounds[0]
+            try:  # the finest lead the search can reach must back-drive this screw
+                self.design.drive.screw.with_lead(finest)
+            except DesignError as error:
+                raise OptimizationError(f"the finest lead {finest * 1e3:g} mm of the search "
+                                        f"(lead_bounds = {settings.lead_bounds} m): "
+                                        f"{error}") from None
         if "spring" in settings.vary:
             names += [f"spring1_{self.slot.pair}_{v}" for v in self.slot.variables]
             bounds += self.slot.bounds(self.design.geometry)
@@ -258,13 +310,21 @@ class CoDesignProblem:
         table = np.sort(np.asarray(leads))
         return table[np.argmin(np.abs(lead[..., None] - table), axis=-1)]
 
+    def screw_index(self, value: Array) -> NDArray[np.intp]:
+        """The row of :attr:`screws` (sorted by lead) of the variable ``drive_screw``: the
+        nearest index, within the table."""
+        assert self.screws is not None
+        return np.clip(np.rint(value), 0, len(self.screws) - 1).astype(np.intp)
+
     def drive_for(self, x: Array) -> Drive:
         """The drive of one vector (d,)."""
         base = self.design.drive
         if "drive" not in self.settings.vary:
             return base
-        lead, ratio = self._part(x, "drive_")
-        return replace(base, screw=base.screw.with_lead(float(self._lead(lead))),
+        first, ratio = self._part(x, "drive_")
+        screw = (base.screw.with_lead(float(self._lead(first))) if self.screws is None
+                 else self.screws[int(self.screw_index(first))])
+        return replace(base, screw=screw,
                        reduction=replace(base.reduction, ratio=float(ratio)))
 
     def stroke_for(self, x: Array) -> StrokeSpec:
@@ -291,10 +351,17 @@ class CoDesignProblem:
         known = {**{f"trajectory_{n}": v for n, v, _, _ in
                     trajectory_variables(self.design.stroke, self.trajectory or [])},
                  "drive_lead": drive.screw.lead, "drive_ratio": drive.reduction.ratio,
+                 "drive_screw": self._nearest_screw(drive.screw.lead),
                  f"spring1_{pair}_stiffness": 0.0, f"spring1_{pair}_exponent": 1.0,
                  f"spring1_{pair}_release": 1.0}
         return np.array([min(max(known.get(name, (low + high) / 2), low), high)
                          for name, (low, high) in zip(self.names, self.bounds, strict=True)])
+
+    def _nearest_screw(self, lead: float) -> float:
+        """The index of the row of :attr:`screws` with the lead nearest ``lead`` [m]."""
+        if self.screws is None:
+            return 0.0
+        return float(np.argmin(np.abs(np.array([s.lead for s in self.screws]) - lead)))
 
     def without_spring(self, known: dict[str, float]) -> Array:
         """A design vector with the values ``known`` (name -> value; e.g. the optimum of the

@@ -40,6 +40,7 @@ def _no_spring(run: MotorRun) -> dict[str, Any] | None:
     drive = run.no_spring.design.drive
     return {"feasible": run.no_spring_feasible, "violations": list(run.no_spring_violations),
             "screw_lead_m": drive.screw.lead, "reduction_ratio": drive.reduction.ratio,
+            "screw": drive.screw.name,
             "search_value": float(run.warm_start.values[0]),
             **{key: summary[key] for key in COLUMNS}}
 
@@ -73,6 +74,7 @@ def _row(run: MotorRun) -> dict[str, Any]:
             "violations": list(run.violations),
             "screw_lead_m": design.drive.screw.lead,
             "reduction_ratio": design.drive.reduction.ratio,
+            "screw": design.drive.screw.name,
             "geometry": geometry_to_file_dict(design.geometry),
             "variables": dict(zip(run.problem.variable_names(), map(float, run.result.x),
                                   strict=True)),
@@ -139,6 +141,11 @@ def codesign_text(result: CoDesign) -> str:
                      f"{benefit['without_spring']['peak_electrical_power_W']:.4g} W)")
     if "geometry" in result.settings.vary:
         lines.append("  its linkage: " + geometry_text(best.simulation.design.geometry))
+    screw = best.simulation.design.drive.screw
+    if screw.name is not None:  # a row of the user's screw table, with its own values
+        lines.append(f"  its screw: {screw.name} (lead {1e3 * screw.lead:.4g} mm, efficiency "
+                     f"{screw.efficiency_driving:.4g} driving, {screw.efficiency_backdriven:.4g}"
+                     f" back-driven, inertia {screw.inertia:.4g} kg m^2; from the table)")
     for run in result.runs:
         line = (f"  {run.motor.name}: {run.value(result.objective):.4g} {objective.unit}"
                 + ("" if run.feasible else f" (exceeds {'; '.join(run.violations)})"))
@@ -150,11 +157,17 @@ def codesign_text(result: CoDesign) -> str:
     return "\n".join(lines)
 
 
+def _lead_cell(row: dict[str, Any]) -> str:
+    """The screw lead [mm] of a table row, with the screw's name when it is a table's."""
+    lead = f"{1e3 * row['screw_lead_m']:.2f}"
+    return lead if row["screw"] is None else f"{lead} ({row['screw']})"
+
+
 def _fair_baseline_sections(result: CoDesign, summary: dict[str, Any]) -> list[str]:
     """The fair baseline (the same search without the spring), per motor, and the benefit."""
     rows = [[r["motor"], "yes" if r["no_spring"]["feasible"] else
              "no: " + "; ".join(r["no_spring"]["violations"]),
-             f"{1e3 * r['no_spring']['screw_lead_m']:.2f}",
+             _lead_cell(r['no_spring']),
              f"{r['no_spring']['reduction_ratio']:.2f}",
              *(format(r["no_spring"][k], fmt) for k, (_, fmt) in COLUMNS.items())]
             for r in summary["motors"] if r["no_spring"] is not None]
@@ -196,7 +209,7 @@ def write_codesign(result: CoDesign, out_dir: str | Path, *, command: str = "") 
             [result.reference, best.simulation], ["base design", "co-designed"]),
             out_dir, "linkage")
     rows = [[r["motor"], "yes" if r["feasible"] else "no: " + "; ".join(r["violations"]),
-             f"{1e3 * r['screw_lead_m']:.2f}", f"{r['reduction_ratio']:.2f}",
+             _lead_cell(r), f"{r['reduction_ratio']:.2f}",
              *(format(r[k], fmt) for k, (_, fmt) in COLUMNS.items())]
             for r in summary["motors"]]
     headings = ["motor", "within every rating", "screw lead [mm]", "reduction ratio [-]",
