@@ -139,6 +139,37 @@ def test_trajectory_candidates_meet_the_task_constraints_by_hand(gait):
                                                                  rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize("mode", ["linear", "clutched"])
+def test_the_search_counts_the_springs_work_as_the_full_simulation_does(mode):
+    """The delivered ankle work includes the spring's power on the linkage (a clutched
+    spring's loss at release lowers it): the search's task constraints are the full
+    simulation's, with a spring that stores and, clutched, dissipates energy."""
+    from ankleopt.optimize.problem import SpringSlot
+    from ankleopt.springs import SpringMode
+    from ankleopt.task import task_constraints
+
+    slot = SpringSlot(pair="3-4", mode=SpringMode(mode))
+    problem = CoDesignProblem(Design(), CoDesignSettings(vary=("spring", "trajectory"),
+                                                         slot=slot, search_margin=0.0))
+    x = problem.reference_vector()
+    names = problem.names
+    x[names.index("spring1_3-4_stiffness")] = 4000.0
+    if mode == "clutched":  # held through stance, released in swing: it loses energy
+        x[names.index("spring1_3-4_engage")] = 0.05
+        x[names.index("spring1_3-4_release")] = 0.55
+    else:
+        x[names.index("spring1_3-4_free_length")] = 0.05
+    evaluation = problem.evaluate(x)
+    result = simulate(problem.design_for(x), problem.gait)
+    full = task_constraints(result)
+    if mode == "clutched":
+        assert result.springs[0].spring.dissipated_energy(result.springs[0].length,
+                                                          problem.gait.gait_cycle) > 1e-3
+    for name in ("ankle_band", "ankle_work", "transmission_angle", "singularity_distance"):
+        assert evaluation.details[name][0] == pytest.approx(float(full[name].value),
+                                                            rel=1e-9, abs=1e-12), name
+
+
 def test_the_spring_search_starts_from_the_fair_baseline(gait):
     """With the spring and other parts varied, the same search without the spring runs first:
     it is exactly the search of --vary without spring (the fair baseline), and its optimum

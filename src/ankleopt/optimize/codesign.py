@@ -446,11 +446,15 @@ class CoDesignProblem:
                                   transmission_angle=task.min_transmission_angle,
                                   singularity_distance=task.min_singularity_distance)
 
-    def _task(self, chain: Baselines, rows: NDArray[np.intp], force: Array
-              ) -> dict[str, TaskConstraint]:
-        """The task constraints of each candidate's trajectory (normalised, <= 0 met)."""
+    def _task(self, chain: Baselines, rows: NDArray[np.intp], force: Array,
+              share: Array | None = None) -> dict[str, TaskConstraint]:
+        """The task constraints of each candidate's trajectory (normalised, <= 0 met), with
+        the spring's power on the linkage, ``-share v`` (a clutched spring's loss at release
+        included), in the delivered work, as the full simulation counts it."""
+        velocity = chain.stroke_velocity[rows]
         return self._task_constraints(self.design.geometry, chain.stroke[rows], self._target,
-                                      force, chain.stroke_velocity[rows])
+                                      force, velocity,
+                                      None if share is None else -share * velocity)
 
     def _task_constraints(self, geometry: LinkageGeometry, stroke: Array, target: Array,
                           force: Array, velocity: Array, spring_power: Array | None = None
@@ -490,6 +494,7 @@ class CoDesignProblem:
         force = chain.force[rows].copy()
         stats = {"spring_force": np.zeros(m), "spring_deflection": np.zeros(m),
                  "spring_length": np.full(m, np.inf)}
+        share = None
         if "spring" in self.settings.vary:
             unique = chain.stroke.shape[0]
             basis = SpringBasis.build(self.design.geometry, self.slot.pair,
@@ -501,7 +506,7 @@ class CoDesignProblem:
         raw, constraints, details = self._drive_and_limits(
             x, force, chain.stroke_velocity[rows], chain.stroke_acceleration[rows], stats)
         if "trajectory" in self.settings.vary:
-            for name, task in self._task(chain, rows, force).items():
+            for name, task in self._task(chain, rows, force, share).items():
                 constraints[name] = np.asarray(task.violation, dtype=float)
                 details[name] = np.asarray(task.value, dtype=float)
         objectives = {name: raw[name] for name in OBJECTIVES}
