@@ -99,11 +99,17 @@ def test_bad_transmission_options_are_one_line_exit_2(tmp_path, args, words):
     assert not (tmp_path / "o").exists()
 
 
-def test_transmission_options_do_not_go_with_trials(tmp_path):
-    result = _run(["--vary", "drive", "--trials", "bundled", "--ratio-range", "1,3",
-                   "--out", str(tmp_path / "o")])
-    assert result.exit_code == 2 and "--ratio-range" in result.output
-    assert len(result.output.strip().splitlines()) == 1
+def test_transmission_options_reach_the_robust_codesign(tmp_path):
+    """With --trials the robust co-design searches the same transmission ranges."""
+    import tomllib
+
+    out = tmp_path / "o"
+    result = _run(["--vary", "drive", "--trials", "bundled", "--ratio-range", "1,1.5",
+                   "--lead-range", "3,4", "--out", str(out)])
+    assert result.exit_code in (0, 3), result.output
+    design = tomllib.loads((out / "best_design.toml").read_text())
+    assert 1.0 <= design["reduction"]["ratio"] <= 1.5
+    assert 0.003 <= design["screw"]["lead_m"] <= 0.004
 
 
 # -- the screw table in the search ------------------------------------------------------------
@@ -297,3 +303,26 @@ def test_a_bad_table_from_the_cli_is_one_line(tmp_path):
     missing = _run(["--vary", "drive", "--screws", str(tmp_path / "none.csv"),
                     "--out", str(tmp_path / "o")])
     assert missing.exit_code == 2 and "no such screw table file" in missing.output
+
+
+def test_the_first_or_last_screw_of_the_table_is_flagged_as_a_bound(gait):
+    """An optimum on the table's finest or coarsest screw is limited by the table: flagged by
+    its row, whatever the index variable's value within that row."""
+    from types import SimpleNamespace
+
+    from ankleopt.optimize.codesign_runner import MotorRun
+
+    rows = load_screws(EXAMPLE)
+    problem = _screw_problem(gait, rows)
+
+    def flags(index: float) -> list[str]:
+        run = MotorRun(motor=problem.design.drive.motor, problem=problem,
+                       result=SimpleNamespace(x=np.array([index, 2.5])),  # type: ignore[arg-type]
+                       simulation=None, violations=())  # type: ignore[arg-type]
+        return [f for f in run.at_bounds if f.startswith("drive_screw")]
+
+    assert flags(0.3) == [f"drive_screw at the finest screw of the table ({rows[0].name}, "
+                          f"lead {1e3 * rows[0].lead:.4g} mm)"]
+    assert flags(len(rows) - 0.5)[0].startswith("drive_screw at the coarsest screw")
+    assert flags(-0.5)[0].startswith("drive_screw at the finest screw")
+    assert flags(2.0) == []  # a row inside the table, even near an index bound of its own

@@ -527,7 +527,7 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
     from ankleopt.cli_codesign import _transmission
 
     transmission = _transmission(_names(vary_list or ""), lead_range, leads_list, ratio_range,
-                                 screws_file, trials=trials_source is not None)
+                                 screws_file)
     if trials_source is not None:
         from ankleopt.cli_robust import robust_command
 
@@ -538,8 +538,8 @@ def optimize(design_file: Path | None, objective: str, pareto_list: str, pair_li
                        free_length=(low, high), half_width=half_width_mm / 1000.0,
                        rms_limit=rms_limit, seed=seed, generations=generations,
                        population=population, motors_source=motors_source,
-                       task=(ankle_band_deg, work_fraction), resume=resume, quiet=quiet,
-                       out_dir=out_dir)
+                       task=(ankle_band_deg, work_fraction), transmission=transmission,
+                       resume=resume, quiet=quiet, out_dir=out_dir)
         return
     if cvar_alpha != 0.2:
         _fail(click.BadParameter("--cvar-alpha goes with --trials"))

@@ -64,8 +64,7 @@ def _range(text: str, option: str, valid: tuple[float, float], unit: str,
 
 
 def _transmission(vary: list[str], lead_range: str | None, leads: str | None,
-                  ratio_range: str | None, screws: Path | None, *, trials: bool
-                  ) -> dict[str, Any]:
+                  ratio_range: str | None, screws: Path | None) -> dict[str, Any]:
     """The co-design's transmission settings from ``--lead-range``, ``--leads`` (mm),
     ``--ratio-range`` and ``--screws``: :class:`CoDesignSettings` fields, SI (empty when none
     is given), or a one-line error (exit 2) naming the option, its value and the valid range."""
@@ -74,9 +73,6 @@ def _transmission(vary: list[str], lead_range: str | None, leads: str | None,
              if value is not None]
     if not given:
         return {}
-    if trials:
-        _fail(click.BadParameter(f"{given[0]} goes with --vary ...,drive without --trials (the "
-                                 f"robust co-design keeps the default transmission bounds)"))
     if "drive" not in vary:
         _fail(click.BadParameter(f"{given[0]} goes with --vary ...,drive (the transmission "
                                  f"varies only then), got --vary "

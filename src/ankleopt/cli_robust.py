@@ -40,7 +40,7 @@ def robust_command(*, design_file: Path | None, trials: str, aggregate: str,
                    free_length: tuple[float, float], half_width: float, rms_limit: bool,
                    seed: int, generations: int, population: int, motors_source: str | None,
                    task: tuple[float, float], resume: bool, quiet: bool,
-                   out_dir: Path) -> None:
+                   out_dir: Path, transmission: dict[str, Any] | None = None) -> None:
     """Parse-checked options in, the robust run out (see ``ankleopt optimize --help``)."""
     from tqdm import tqdm
 
@@ -91,7 +91,7 @@ def robust_command(*, design_file: Path | None, trials: str, aggregate: str,
             else:
                 result = robust_codesign(design, _codesign_settings(
                     design, _names(vary), pairs[0], mode, stiffness_max, free_length,
-                    half_width, task), objective=objective,
+                    half_width, task, transmission or {}), objective=objective,
                     motors=_motors(vary, motors_source), seed=seed, generations=generations,
                     **common)
         paths = write_robust(result, folder, command=_command_line())
@@ -104,7 +104,8 @@ def robust_command(*, design_file: Path | None, trials: str, aggregate: str,
 
 def _codesign_settings(design: Any, vary: list[str], pair: str, mode: str,
                        stiffness_max: float, free_length: tuple[float, float],
-                       half_width: float, task: tuple[float, float]) -> Any:
+                       half_width: float, task: tuple[float, float],
+                       transmission: dict[str, Any]) -> Any:
     from ankleopt.optimize.codesign import CoDesignSettings
     from ankleopt.optimize.problem import SpringSlot
     from ankleopt.springs import SpringMode
@@ -114,7 +115,7 @@ def _codesign_settings(design: Any, vary: list[str], pair: str, mode: str,
                                   stiffness_bounds=(0.0, stiffness_max),
                                   free_length_bounds=free_length)
     return CoDesignSettings(vary=tuple(vary), slot=slot, task=TaskLimits(
-        ankle_band=math.radians(task[0]), work_fraction=task[1]))
+        ankle_band=math.radians(task[0]), work_fraction=task[1]), **transmission)
 
 
 def _motors(vary: str, source: str | None) -> Any:

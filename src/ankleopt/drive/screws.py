@@ -168,4 +168,6 @@ def load_screws(path: str | Path) -> tuple[BallScrew, ...]:
         raise DesignError(f"{file}: no such screw table file") from None
     except UnicodeDecodeError as error:
         raise DesignError(f"{file}: not UTF-8 text ({error.reason})") from None
+    except OSError as error:  # e.g. no permission to read it
+        raise DesignError(f"{file}: cannot read the screw table ({error.strerror})") from None
     return read_screws(text, str(file))

@@ -69,7 +69,19 @@ class MotorRun:
         physics, may limit it: widen it to search on)."""
         from ankleopt.optimize.runner import at_bounds
 
-        return at_bounds(self.problem, np.asarray(self.result.x, dtype=float))
+        x = np.asarray(self.result.x, dtype=float)
+        flags = at_bounds(self.problem, x)
+        screws = getattr(self.problem, "screws", None)
+        if screws is None or "drive_screw" not in self.problem.names:
+            return flags
+        # a table of screws: the bound is its first or last row, not the index's range
+        flags = [f for f in flags if not f.startswith("drive_screw ")]
+        row = int(self.problem.screw_index(x[self.problem.names.index("drive_screw")]))
+        if len(screws) > 1 and row in (0, len(screws) - 1):
+            end = "finest" if row == 0 else "coarsest"
+            flags.append(f"drive_screw at the {end} screw of the table ({screws[row].name}, "
+                         f"lead {1e3 * screws[row].lead:.4g} mm)")
+        return flags
 
     @property
     def no_spring_feasible(self) -> bool:
