@@ -90,3 +90,23 @@ def test_the_report_links_its_explorer_at_the_optimum(run):
 
     stiffness = load_design(out / "best_design.toml").springs[0].stiffness
     assert f'["stiffness",{stiffness!r}]' in page  # opened at the optimum
+
+
+def test_a_clutch_window_on_the_whole_cycle_has_no_bound():
+    """Engage and release over [0, 1] wrap around the cycle (0 is 1): never flagged; on a
+    user's narrower range they are bounds like any other."""
+    from ankleopt.springs import SpringMode
+
+    whole = SpringProblem(Design(), [SpringSlot(pair="3-4", mode=SpringMode.CLUTCHED)])
+    names = whole.variable_names()
+    low, high = np.array(whole.bounds).T
+    x = (low + high) / 2
+    x[names.index("spring1_3-4_engage")] = 0.0
+    x[names.index("spring1_3-4_release")] = 1.0
+    assert at_bounds(whole, x) == []
+    narrow = SpringProblem(Design(), [SpringSlot(pair="3-4", mode=SpringMode.CLUTCHED,
+                                                 engage_bounds=(0.1, 0.3))])
+    low, high = np.array(narrow.bounds).T
+    y = (low + high) / 2
+    y[names.index("spring1_3-4_engage")] = 0.1
+    assert at_bounds(narrow, y) == ["spring1_3-4_engage at its lower bound 0.1"]

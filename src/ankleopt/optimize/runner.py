@@ -264,10 +264,13 @@ def at_bounds(problem: SearchProblem, x: NDArray[np.float64], tolerance: float =
               ) -> list[str]:
     """The variables of ``x`` within ``tolerance`` of their range's width of a bound, e.g.
     ``spring1_3-4_stiffness at its upper bound 2e+05``: an optimum there is limited by the
-    bound, not by the physics, and a wider bound may do better."""
+    bound, not by the physics, and a wider bound may do better. A clutch's engage and release
+    over the whole cycle, [0, 1], have no bound: the window wraps around (0 is 1)."""
     flags = []
     for name, value, (low, high) in zip(problem.variable_names(), x, problem.bounds,
                                         strict=True):
+        if name.endswith(("_engage", "_release")) and (low, high) == (0.0, 1.0):
+            continue  # a cycle fraction on the whole cycle: a circle, no end
         width = high - low
         if value - low <= tolerance * width:
             flags.append(f"{name} at its lower bound {low:.4g}")
