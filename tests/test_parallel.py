@@ -130,15 +130,18 @@ def start_environment(shared: None, item: int) -> dict[str, str]:
 
 @pytest.mark.skipif(not Path("/proc/self/environ").exists(), reason="Linux's /proc only")
 def test_workers_start_with_the_allocator_settings_and_leave_ours_alone() -> None:
-    from ankleopt.parallel import WORKER_ALLOCATOR, WORKER_ENVIRONMENT
+    from ankleopt.parallel import WORKER_ALLOCATOR
 
     before = dict(os.environ)
     with TaskPool("local", workers=1) as pool:
         environments = pool.map(start_environment, range(2))
         assert dict(os.environ) == before  # the nanny's pre-spawn settings were undone here
     for environment in environments:
-        for key, value in {**WORKER_ENVIRONMENT, **WORKER_ALLOCATOR}.items():
+        for key, value in WORKER_ALLOCATOR.items():  # before the process started
             assert environment.get(key) == value, key
+        # numba's thread count goes to the worker alone, after its start (set before the
+        # spawn, the nanny would set it here too, against this process's running threads)
+        assert environment.get("NUMBA_NUM_THREADS") == before.get("NUMBA_NUM_THREADS")
     assert dict(os.environ) == before
 
 

@@ -64,7 +64,10 @@ WORKER_ENVIRONMENT = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
 #: system past 64 KiB): the numpy temporaries of a generation (megabytes each) are reused from
 #: the heap instead of being mapped, faulted in page by page and unmapped again, and the heap
 #: is not trimmed. Two workers of the co-design on 2 cores ran 2x slower without it, in system
-#: time (``benchmarks/bench_codesign.py``). A worker's memory stays at its peak instead.
+#: time (``benchmarks/bench_codesign.py``). A worker's memory stays at its peak instead. Only
+#: these go before the spawn: the nanny sets them in this process first (here they are read at
+#: start only, so they do nothing), while :data:`WORKER_ENVIRONMENT` goes to the worker alone
+#: (``NUMBA_NUM_THREADS`` set here would clash with this process's running numba threads).
 WORKER_ALLOCATOR = {"MALLOC_TRIM_THRESHOLD_": str(2**31),
                     "MALLOC_MMAP_THRESHOLD_": str(2**25),  # glibc's largest: 32 MiB
                     "MALLOC_TOP_PAD_": str(2**26)}
@@ -235,7 +238,7 @@ class TaskPool:
                 with _sigint_deferred(), _environment_kept(), dask.config.set(
                         {"distributed.nanny.pre-spawn-environ": {
                             **dask.config.get("distributed.nanny.pre-spawn-environ", {}),
-                            **WORKER_ENVIRONMENT, **WORKER_ALLOCATOR}}):
+                            **WORKER_ALLOCATOR}}):
                     self._cluster = LocalCluster(
                         n_workers=self.workers or os.cpu_count() or 1, threads_per_worker=1,
                         processes=True, dashboard_address=None, silence_logs=logging.ERROR,
