@@ -1,6 +1,7 @@
 """Benchmark (not a test): the co-design on the bundled defaults, target < 60 s on 2 cores.
 
-Run: ``python benchmarks/bench_codesign.py [--generations N] [--scheduler local|serial]``. It
+Run: ``python benchmarks/bench_codesign.py [--generations N] [--scheduler local|serial]
+[--dask-default-allocator]``. It
 times what ``ankleopt optimize --vary spring,trajectory,drive`` runs (every catalogue motor
 optimised on its own, with and without the spring, every optimum simulated in full; by default
 each motor one task on an embedded Dask LocalCluster, as the command does) and prints the time
@@ -24,7 +25,15 @@ def main() -> None:
     parser.add_argument("--vary", default="spring,trajectory,drive")
     parser.add_argument("--scheduler", default="local")
     parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--dask-default-allocator", action="store_true",
+                        help="start the workers with Dask's own allocator settings (the heap "
+                             "trimmed past 64 KiB), not ankleopt.parallel.WORKER_ALLOCATOR: "
+                             "what the latter saves")
     args = parser.parse_args()
+    if args.dask_default_allocator:
+        import ankleopt.parallel
+
+        ankleopt.parallel.WORKER_ALLOCATOR.clear()
     motors = catalogue_motors()
     before = os.getloadavg()[0]
     started = time.perf_counter()
@@ -34,7 +43,9 @@ def main() -> None:
     elapsed = time.perf_counter() - started
     load = os.getloadavg()[0]
     print(f"co-design --vary {args.vary}, {len(motors)} motors, {args.generations} generations, "
-          f"scheduler {args.scheduler}, {os.cpu_count()} cores (load average "
+          f"scheduler {args.scheduler}"
+          f"{', Dask default allocator' if args.dask_default_allocator else ''}, "
+          f"{os.cpu_count()} cores (load average "
           f"{before:.1f} before, {load:.1f} after): {elapsed:.1f} s "
           f"({elapsed / len(motors):.1f} s per motor); "
           f"target < 60 s [{'meets target' if elapsed < 60 else 'ABOVE TARGET'}]")
