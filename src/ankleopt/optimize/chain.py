@@ -26,12 +26,16 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Baselines:
-    """No-spring actuator forces of m trajectories on one gait cycle, (m, n) arrays.
+    """No-spring actuator forces of m trajectories on one gait cycle, (m, n) arrays: of one
+    geometry (:func:`baseline_forces`) or each of its own
+    (:func:`ankleopt.optimize.geometry_chain.geometry_forces`).
 
     Attributes
     ----------
     force : ndarray
-        Actuator force without springs [N], + pushes O and P apart.
+        Actuator force without springs [N], + pushes O and P apart (from
+        :func:`~ankleopt.optimize.geometry_chain.geometry_forces` with ``unknowns="all"``:
+        (m, n, 21), :data:`ankleopt.dynamics.UNKNOWNS`).
     stroke, stroke_velocity, stroke_acceleration : ndarray
         The trajectories [m], [m/s], [m/s^2].
     gait : GaitCycle

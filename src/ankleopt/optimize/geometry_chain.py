@@ -11,46 +11,21 @@ every unknown equal to a full simulation of each design to 1e-9 relative.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ankleopt.dynamics.batched import GeometryBatch, batched_inertia, batched_inverse_dynamics
 from ankleopt.gait import GaitCycle
 from ankleopt.geometry import LinkageGeometry
+from ankleopt.optimize.chain import Baselines
 from ankleopt.simulation import Design, LoadMode, resolve_subject
 from ankleopt.stroke import StrokeProfile
-
-Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class GeometryChain:
-    """No-spring inverse dynamics of G designs on one cycle.
-
-    Attributes
-    ----------
-    force : ndarray
-        (G, n) actuator force without springs [N], + pushes O and P apart; with
-        ``unknowns="all"`` (G, n, 21), :data:`ankleopt.dynamics.UNKNOWNS`.
-    stroke, stroke_velocity, stroke_acceleration : ndarray
-        (G, n) each geometry's trajectory [m], [m/s], [m/s^2].
-    gait : GaitCycle
-        The cycle, scaled to the design's body mass.
-    """
-
-    force: Array
-    stroke: Array
-    stroke_velocity: Array
-    stroke_acceleration: Array
-    gait: GaitCycle
 
 
 def geometry_forces(design: Design, gait: GaitCycle, geometries: Sequence[LinkageGeometry],
                     profiles: Sequence[StrokeProfile] | None = None, *,
-                    unknowns: Literal["actuator", "all"] = "actuator") -> GeometryChain:
+                    unknowns: Literal["actuator", "all"] = "actuator") -> Baselines:
     """The no-spring chain of ``design`` with each geometry in turn, batched.
 
     Parameters
@@ -71,7 +46,7 @@ def geometry_forces(design: Design, gait: GaitCycle, geometries: Sequence[Linkag
 
     Returns
     -------
-    GeometryChain
+    Baselines
     """
     gait, body_mass, height, _, segments = resolve_subject(design, gait)
     batch = GeometryBatch.of(geometries)
@@ -87,16 +62,15 @@ def geometry_forces(design: Design, gait: GaitCycle, geometries: Sequence[Linkag
         in_stance = gait.stance.astype(float)
         force = gait.ground_reaction_force * in_stance[:, None]
         couple = -gait.ankle_moment * in_stance
-    reference = None if design.ankle_reference_point is None else design.ankle_reference_point
     out = batched_inverse_dynamics(
         batch, inertia, segments, (gait.thigh_angle(0), gait.thigh_angle(1),
                                    gait.thigh_angle(2)),
         (gait.knee_flexion, gait.knee_flexion_velocity, gait.knee_flexion_acceleration),
         (stroke, velocity, acceleration), ground_force=force, ground_couple=couple,
-        reference_point=reference, gravity=design.gravity, rod_pivot=design.rod_pivot,
-        unknowns=unknowns)
-    return GeometryChain(force=out, stroke=stroke, stroke_velocity=velocity,
-                         stroke_acceleration=acceleration, gait=gait)
+        reference_point=design.ankle_reference_point, gravity=design.gravity,
+        rod_pivot=design.rod_pivot, unknowns=unknowns)
+    return Baselines(force=out, stroke=stroke, stroke_velocity=velocity,
+                     stroke_acceleration=acceleration, gait=gait)
 
 
-__all__ = ["GeometryChain", "geometry_forces"]
+__all__ = ["geometry_forces"]
