@@ -9,19 +9,7 @@ matplotlib is imported here (and only here), so importing :mod:`ankleopt` or run
 ``ankleopt --help`` stays fast.
 """
 
+from ankleopt._lazy import lazy_modules as _lazy_modules
 
-import importlib as _importlib
-from pathlib import Path as _Path
-from typing import Any as _Any
-
-#: The subpackage's modules, reachable as attributes (imported on first use: figures pull in
-#: matplotlib, which ``import ankleopt`` and ``ankleopt --help`` do not need).
-_MODULES = frozenset(p.stem for p in _Path(__file__).parent.iterdir()
-                     if (p.suffix == ".py" and not p.name.startswith("_"))
-                     or (p / "__init__.py").exists())
-
-
-def __getattr__(name: str) -> _Any:
-    if name in _MODULES:
-        return _importlib.import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: The subpackage's modules, reachable as attributes (imported on first use).
+__getattr__ = _lazy_modules(__name__, __file__)
