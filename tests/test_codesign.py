@@ -15,6 +15,7 @@ from ankleopt.optimize.chain import baseline_forces
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings
 from ankleopt.optimize.objectives import OBJECTIVES
 from ankleopt.stroke import seed_stroke_profile
+from resimulate import resimulated_summary
 
 
 @pytest.fixture(scope="module")
@@ -88,11 +89,7 @@ def test_codesign_command_resimulates_to_the_reported_numbers(tmp_path):
                                        "--generations", "30", "--out", str(out)])
     assert result.exit_code in (0, 3), result.output
     summary = json.loads((out / "codesign.json").read_text())
-    again = tmp_path / "again"
-    sim = CliRunner().invoke(main, ["simulate", "--design", str(out / "best_design.toml"),
-                                    "--out", str(again)])
-    assert sim.exit_code == 0, sim.output
-    resimulated = json.loads((again / "summary.json").read_text())
+    resimulated = resimulated_summary(out, tmp_path / "again")
     assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
         summary["best"]["value"], rel=1e-9)
     assert (resimulated["motor_limits_exceeded"] == []) == summary["best"]["feasible"]
@@ -202,11 +199,7 @@ def test_codesigned_trajectory_resimulates_through_the_design_file(tmp_path):
     summary = json.loads((out / "codesign.json").read_text())
     text = (out / "best_design.toml").read_text()
     assert 'profile = "track"' in text and "ankle_sin3_rad" in text
-    again = tmp_path / "again"
-    sim = CliRunner().invoke(main, ["simulate", "--design", str(out / "best_design.toml"),
-                                    "--out", str(again)])
-    assert sim.exit_code == 0, sim.output
-    resimulated = json.loads((again / "summary.json").read_text())
+    resimulated = resimulated_summary(out, tmp_path / "again")
     assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
         summary["best"]["value"], rel=1e-9)
     assert summary["motors"][0]["no_spring"] is not None

@@ -21,6 +21,7 @@ from ankleopt.optimize.geometry_space import GEOMETRY_VARIABLES, GeometrySetting
 from ankleopt.optimize.problem import SpringSlot
 from ankleopt.simulation import Design
 from ankleopt.task import TaskLimits, task_constraints, transmission_angle
+from resimulate import resimulated_summary
 
 VARY = ("geometry", "spring", "trajectory", "drive")
 
@@ -122,11 +123,7 @@ def test_the_command_resimulates_to_the_reported_numbers_and_carries_the_geometr
     for name in GEOMETRY_VARIABLES:
         assert toml["geometry"][f"{name}_{'rad' if name.startswith('theta') else 'm'}"] == \
             pytest.approx(variables[f"geometry_{name}"], rel=1e-12)
-    again = tmp_path / "again"
-    sim = CliRunner().invoke(main, ["simulate", "--design", str(out / "best_design.toml"),
-                                    "--out", str(again)])
-    assert sim.exit_code == 0, sim.output
-    resimulated = json.loads((again / "summary.json").read_text())
+    resimulated = resimulated_summary(out, tmp_path / "again")
     assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
         summary["best"]["value"], rel=1e-9)
     assert summary["best"]["feasible"] == (summary["best"]["violations"] == [])

@@ -9,6 +9,7 @@ import pytest
 from click.testing import CliRunner
 
 from ankleopt.cli import main
+from resimulate import resimulated_summary
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 
@@ -126,11 +127,7 @@ def test_codesign_on_the_defaults_is_within_every_rating(tmp_path_factory, tmp_p
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "codesign.json").read_text())
     assert summary["best"]["feasible"] and summary["best"]["violations"] == []
-    again = tmp_path / "again"
-    sim = CliRunner().invoke(main, ["simulate", "--design", str(out / "best_design.toml"),
-                                    "--out", str(again)])
-    assert sim.exit_code == 0, sim.output
-    resimulated = json.loads((again / "summary.json").read_text())
+    resimulated = resimulated_summary(out, tmp_path / "again")
     assert resimulated["motor_limits_exceeded"] == []
     assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
         summary["best"]["value"], rel=1e-9)

@@ -23,6 +23,7 @@ from ankleopt.drive.screws import SCREW_COLUMNS, load_screws, read_screws
 from ankleopt.errors import DesignError, OptimizationError
 from ankleopt.gait import load_gait
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings
+from resimulate import resimulated_summary
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "example_screws.csv"
 HEADER = ",".join(SCREW_COLUMNS)
@@ -129,11 +130,7 @@ def test_codesign_with_screws_chooses_a_row_and_resimulates(tmp_path):
     chosen = load_design(out / "best_design.toml").drive.screw
     assert chosen in rows  # exactly one row: lead, diameter, efficiencies, inertia, name
     assert chosen.name == name and [r.name for r in rows].count(name) == 1
-    again = tmp_path / "again"
-    sim = CliRunner().invoke(main, ["simulate", "--design", str(out / "best_design.toml"),
-                                    "--out", str(again)])
-    assert sim.exit_code == 0, sim.output
-    resimulated = json.loads((again / "summary.json").read_text())
+    resimulated = resimulated_summary(out, tmp_path / "again")
     assert resimulated["electrical_energy_per_stride_J"] == pytest.approx(
         summary["best"]["value"], rel=1e-9)
 
