@@ -186,22 +186,14 @@ def _geometry_rows():
 def test_geometry_codesign_table(tmp_path, row):
     """The geometry co-design's rows (Table 1's linkage, the linkage optimised) are what the
     commands print now; the optimised row's linkage is the README's sentence below the table."""
-    linkage, motor, lead, ratio, energy, power, force, rms, feasible = row
+    linkage = row[0]
     vary = ("geometry," if linkage.startswith("optimised") else "") + "spring,trajectory,drive"
     result = CliRunner().invoke(main, ["optimize", "--quiet", "--vary", vary, "--out",
                                        str(tmp_path)])
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "codesign.json").read_text())
+    _check_codesign_row(summary, row, fair_baseline=False)  # the columns of the co-design's
     best = next(m for m in summary["motors"] if m["motor"] == summary["best"]["motor"])
-    assert best["motor"] == motor
-    assert f"{1e3 * best['screw_lead_m']:.2f}" == lead
-    assert f"{best['reduction_ratio']:.2f}" == ratio
-    assert f"{summary['best']['value']:.2f}" == energy
-    assert f"{best['peak_electrical_power_W']:.1f}" == power
-    assert f"{best['peak_abs_actuator_force_N']:.0f}" == force
-    assert f"{best['rms_motor_current_A']:.2f}" == rms
-    assert f"{sum(m['feasible'] for m in summary['motors'])} of {len(summary['motors'])}" \
-        == feasible
     if linkage.startswith("optimised (`cd-geometry`)"):
         g = best["geometry"]
         lengths = "/".join(f"{1e3 * g[f'link{k}_length_m']:.1f}" for k in range(1, 5))
