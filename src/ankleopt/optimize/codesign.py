@@ -448,21 +448,21 @@ class CoDesignProblem:
 
     def _task(self, chain: Baselines, rows: NDArray[np.intp], force: Array,
               share: Array | None = None) -> dict[str, TaskConstraint]:
-        """The task constraints of each candidate's trajectory (normalised, <= 0 met), with
-        the spring's power on the linkage, ``-share v`` (a clutched spring's loss at release
-        included), in the delivered work, as the full simulation counts it."""
-        velocity = chain.stroke_velocity[rows]
+        """The task constraints of each candidate's trajectory (normalised, <= 0 met), the
+        spring's share of the actuator force (if any) in the delivered work."""
         return self._task_constraints(self.design.geometry, chain.stroke[rows], self._target,
-                                      force, velocity,
-                                      None if share is None else -share * velocity)
+                                      force, chain.stroke_velocity[rows], share)
 
     def _task_constraints(self, geometry: LinkageGeometry, stroke: Array, target: Array,
-                          force: Array, velocity: Array, spring_power: Array | None = None
+                          force: Array, velocity: Array, share: Array | None = None
                           ) -> dict[str, TaskConstraint]:
         """The four task constraints of strokes (m, n) on ``geometry`` against the ankle
-        ``target``, with the actuator ``force`` and the springs' power on the linkage (when
-        given) in the delivered work; the limits are the search's (:meth:`_task_setup`)."""
+        ``target``, with the actuator ``force`` and, when a spring's ``share`` of it is given,
+        the spring's power on the linkage, ``-share v`` (a clutched spring's loss at release
+        included), in the delivered work, as the full simulation counts it; the limits are the
+        search's (:meth:`_task_setup`)."""
         task, period = self._task_limits, self.gait.period
+        spring_power = None if share is None else -share * velocity
         band = ankle_band_constraint(ankle_angle_from_stroke(geometry, stroke), target,
                                      task.ankle_band)
         work = ankle_work_constraint(delivered_ankle_work(force, velocity, period,
@@ -482,12 +482,17 @@ class CoDesignProblem:
                                         for n in self.trajectory]],
                                   self.gait, self.design.geometry)
 
-    def evaluate(self, x: Array) -> Evaluation:
-        """Objectives and constraints of designs ``x`` (m, d) (or one (d,))."""
+    def _design_vectors(self, x: Array) -> Array:
+        """``x`` as (m, d) design vectors, or an error naming the entries wanted."""
         x = np.atleast_2d(np.asarray(x, dtype=float))
         if x.shape[1] != self.dimension:
             raise OptimizationError(f"design vectors must have {self.dimension} entries "
                                     f"({', '.join(self.names)}), got {x.shape[1]}")
+        return x
+
+    def evaluate(self, x: Array) -> Evaluation:
+        """Objectives and constraints of designs ``x`` (m, d) (or one (d,))."""
+        x = self._design_vectors(x)
         m = x.shape[0]
         chain = self._fixed or baseline_forces(self.design, self.gait, self._profiles(x))
         rows = np.arange(m) if chain.force.shape[0] == m else np.zeros(m, dtype=int)

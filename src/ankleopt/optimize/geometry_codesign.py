@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 
 from ankleopt.buildability import build_constraints
 from ankleopt.drive import Motor
-from ankleopt.errors import AnkleoptError, OptimizationError
+from ankleopt.errors import AnkleoptError
 from ankleopt.gait import GaitCycle
 from ankleopt.geometry import LinkageGeometry
 from ankleopt.optimize.codesign import CoDesignProblem, CoDesignSettings
@@ -144,16 +144,11 @@ class GeometryCoDesignProblem(CoDesignProblem):
     def _task_of(self, geometry: LinkageGeometry, stroke: Array, force: Array,
                  velocity: Array, share: Array) -> dict[str, TaskConstraint]:
         target, _, _ = ankle_target(self.gait.ankle_angle, geometry)  # within its own reach
-        # the springs' power on the linkage, -F_s dl/dt = -share v (task.delivered_ankle_work)
-        return self._task_constraints(geometry, stroke, target, force, velocity,
-                                      -share * velocity)
+        return self._task_constraints(geometry, stroke, target, force, velocity, share)
 
     def evaluate(self, x: Array) -> Evaluation:
         """Objectives and constraints of designs ``x`` (m, d) (or one (d,))."""
-        x = np.atleast_2d(np.asarray(x, dtype=float))
-        if x.shape[1] != self.dimension:
-            raise OptimizationError(f"design vectors must have {self.dimension} entries "
-                                    f"({', '.join(self.names)}), got {x.shape[1]}")
+        x = self._design_vectors(x)
         m = x.shape[0]
         geometries, lengths, strokes = self._candidates(x)
         profiles = {}
