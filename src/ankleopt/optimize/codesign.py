@@ -533,9 +533,8 @@ class CoDesignProblem:
                 self.slot.mode.code)
         else:  # clutched and nonlinear springs: each through its own law, on its stroke
             length, stretch, spring_force, share = self._spring_kinds(x, values, slopes)
-        column = [i for i, n in enumerate(self.names)
-                  if n.startswith("spring1_") and n.endswith("_exponent")]
-        exponent = x[:, column[0]][:, None] if column else 1.0  # the power law's, else linear
+        name = f"spring1_{self.slot.pair}_exponent"  # the power law's; else linear
+        exponent = x[:, self.names.index(name)][:, None] if name in self.names else 1.0
         energy = stored_energy(stretch, spring_force, self.slot.mode.code, exponent)
         return share, {"spring_force": np.max(np.abs(spring_force), axis=1),
                        "spring_deflection": np.max(np.abs(stretch), axis=1),

@@ -71,7 +71,7 @@ class MotorRun:
 
         x = np.asarray(self.result.x, dtype=float)
         flags = at_bounds(self.problem, x)
-        screws = getattr(self.problem, "screws", None)
+        screws = self.problem.screws
         if screws is None or "drive_screw" not in self.problem.names:
             return flags
         # a table of screws: the bound is its first or last row, not the index's range
